@@ -1,0 +1,110 @@
+//! Ring clusters of order 1..k around a vertex: vertex, face and EDGE sets.
+//!
+//! The cluster of order `k` around `v` (the paper's "k-th order ring cluster") is the set of
+//! faces incident to a vertex at ring distance `< k` from `v`, together with their vertices
+//! (ring distance `≤ k`) and their edges. Order 1 is the star of `v`: its faces, its
+//! neighbours, its spokes and the rim edges opposite to it. Curvature by normal sections
+//! intersects cutting planes with these edges.
+
+use crate::mesh::Connectivity;
+
+/// A ring cluster around a centre vertex. Reuse one value across calls to avoid allocation.
+#[derive(Clone, Debug, Default)]
+pub struct RingCluster {
+    /// Vertices in breadth-first order, the centre first.
+    pub vertices: Vec<u32>,
+    /// Ring distance of each entry of `vertices` (0 for the centre).
+    pub rings: Vec<u8>,
+    /// Faces of the cluster.
+    pub faces: Vec<u32>,
+    /// Edges of the cluster's faces, each once.
+    pub edges: Vec<u32>,
+}
+
+/// Builds [`RingCluster`]s without allocating once warmed up; keep one per thread.
+///
+/// ```
+/// use trimetric::shapes;
+/// use trimetric::mesh::{ClusterBuilder, RingCluster};
+/// let mesh = shapes::icosphere(1.0, 2);
+/// let conn = mesh.connectivity();
+/// let mut builder = ClusterBuilder::new(conn);
+/// let mut cluster = RingCluster::default();
+/// builder.build(conn, 0, 1, &mut cluster);
+/// let valence = conn.valence(0);
+/// assert_eq!(cluster.vertices.len(), 1 + valence);
+/// assert_eq!(cluster.faces.len(), valence);
+/// assert_eq!(cluster.edges.len(), 2 * valence); // spokes and rim
+/// ```
+#[derive(Clone, Debug)]
+pub struct ClusterBuilder {
+    vertex_stamp: Vec<u32>,
+    face_stamp: Vec<u32>,
+    edge_stamp: Vec<u32>,
+    stamp: u32,
+}
+
+impl ClusterBuilder {
+    /// A builder sized for `conn`.
+    pub fn new(conn: &Connectivity) -> Self {
+        ClusterBuilder {
+            vertex_stamp: vec![0; conn.vertex_count()],
+            face_stamp: vec![0; conn.face_count()],
+            edge_stamp: vec![0; conn.edge_count()],
+            stamp: 0,
+        }
+    }
+
+    /// Fills `out` with the cluster of order `order` (≥ 1) around `center`.
+    pub fn build(&mut self, conn: &Connectivity, center: u32, order: u8, out: &mut RingCluster) {
+        self.next_stamp();
+        let s = self.stamp;
+        out.vertices.clear();
+        out.rings.clear();
+        out.faces.clear();
+        out.edges.clear();
+        self.vertex_stamp[center as usize] = s;
+        out.vertices.push(center);
+        out.rings.push(0);
+        let mut ring_start = 0;
+        for ring in 0..order {
+            let ring_end = out.vertices.len();
+            for i in ring_start..ring_end {
+                let v = out.vertices[i];
+                for &h in conn.outgoing(v) {
+                    let f = conn.face(h);
+                    if self.face_stamp[f as usize] == s {
+                        continue;
+                    }
+                    self.face_stamp[f as usize] = s;
+                    out.faces.push(f);
+                    for g in [h, conn.next(h), conn.prev(h)] {
+                        let w = conn.origin(g);
+                        if self.vertex_stamp[w as usize] != s {
+                            self.vertex_stamp[w as usize] = s;
+                            out.vertices.push(w);
+                            out.rings.push(ring + 1);
+                        }
+                        if let Some(e) = conn.edge(g) {
+                            if self.edge_stamp[e as usize] != s {
+                                self.edge_stamp[e as usize] = s;
+                                out.edges.push(e);
+                            }
+                        }
+                    }
+                }
+            }
+            ring_start = ring_end;
+        }
+    }
+
+    fn next_stamp(&mut self) {
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.vertex_stamp.fill(0);
+            self.face_stamp.fill(0);
+            self.edge_stamp.fill(0);
+            self.stamp = 1;
+        }
+    }
+}

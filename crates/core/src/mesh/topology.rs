@@ -1,0 +1,150 @@
+//! Global topology: boundary loops, connected components, Euler characteristic.
+
+use crate::mesh::{Connectivity, INVALID};
+
+/// Connected components of the faces (faces sharing a vertex are connected).
+#[derive(Clone, Debug)]
+pub struct Components {
+    /// Component of each face, numbered from 0 by decreasing face count (0 = largest).
+    pub face_component: Vec<u32>,
+    /// Number of faces in each component.
+    pub face_counts: Vec<usize>,
+}
+
+impl Components {
+    /// Number of components.
+    pub fn count(&self) -> usize {
+        self.face_counts.len()
+    }
+}
+
+impl Connectivity {
+    /// The boundary loops, each as its boundary half-edges in order (the face is on the left,
+    /// so a loop runs counter-clockwise around its face side). Loops are walked fan by fan,
+    /// so two loops that touch at a bow-tie vertex stay two loops.
+    pub fn boundary_loops(&self) -> Vec<Vec<u32>> {
+        let mut seen = vec![false; self.halfedge_count()];
+        let mut loops = Vec::new();
+        for start in 0..self.halfedge_count() as u32 {
+            if seen[start as usize] || !self.is_boundary_halfedge(start) {
+                continue;
+            }
+            let mut ring = Vec::new();
+            let mut h = start;
+            while !seen[h as usize] {
+                seen[h as usize] = true;
+                ring.push(h);
+                match self.next_boundary_halfedge(h) {
+                    Some(n) => h = n,
+                    None => break,
+                }
+            }
+            loops.push(ring);
+        }
+        loops
+    }
+
+    /// The boundary half-edge that follows boundary half-edge `h` around the same fan of its
+    /// target vertex.
+    fn next_boundary_halfedge(&self, h: u32) -> Option<u32> {
+        let mut g = self.next(h);
+        for _ in 0..self.vertex_face_count(self.origin(g)) + 1 {
+            if self.is_boundary_halfedge(g) {
+                return Some(g);
+            }
+            g = self.next(self.twin(g)?);
+        }
+        None
+    }
+
+    /// Connected components of the usable faces; faces that share a vertex are connected.
+    /// Faces that repeat a vertex belong to no component ([`INVALID`]).
+    pub fn components(&self) -> Components {
+        let mut sets = UnionFind::new(self.face_count());
+        for v in 0..self.vertex_count() as u32 {
+            let out = self.outgoing(v);
+            if let Some(&first) = out.first() {
+                for &h in &out[1..] {
+                    sets.union(self.face(first), self.face(h));
+                }
+            }
+        }
+        let mut root_label = vec![INVALID; self.face_count()];
+        let mut counts = Vec::new();
+        let mut face_component = vec![INVALID; self.face_count()];
+        for f in 0..self.face_count() as u32 {
+            if self.edge(3 * f).is_none() {
+                continue;
+            }
+            let r = sets.find(f) as usize;
+            if root_label[r] == INVALID {
+                root_label[r] = counts.len() as u32;
+                counts.push(0usize);
+            }
+            face_component[f as usize] = root_label[r];
+            counts[root_label[r] as usize] += 1;
+        }
+        // Renumber by decreasing size so that component 0 is the largest.
+        let mut order: Vec<u32> = (0..counts.len() as u32).collect();
+        order.sort_by_key(|&c| (std::cmp::Reverse(counts[c as usize]), c));
+        let mut rank = vec![0u32; counts.len()];
+        for (new, &old) in order.iter().enumerate() {
+            rank[old as usize] = new as u32;
+        }
+        for c in face_component.iter_mut().filter(|c| **c != INVALID) {
+            *c = rank[*c as usize];
+        }
+        let face_counts = order.iter().map(|&c| counts[c as usize]).collect();
+        Components { face_component, face_counts }
+    }
+
+    /// Number of vertices used by at least one usable face.
+    pub fn used_vertex_count(&self) -> usize {
+        (0..self.vertex_count() as u32).filter(|&v| !self.is_unused_vertex(v)).count()
+    }
+
+    /// Number of faces that do not repeat a vertex.
+    pub fn usable_face_count(&self) -> usize {
+        (0..self.face_count() as u32).filter(|&f| self.edge(3 * f).is_some()).count()
+    }
+
+    /// Euler characteristic V − E + F over used vertices and usable faces
+    /// (2 for a sphere, 0 for a torus, 1 for a disk).
+    pub fn euler_characteristic(&self) -> i64 {
+        self.used_vertex_count() as i64 - self.edge_count() as i64
+            + self.usable_face_count() as i64
+    }
+}
+
+/// Disjoint sets with path halving and union by size.
+pub(crate) struct UnionFind {
+    parent: Vec<u32>,
+    size: Vec<u32>,
+}
+
+impl UnionFind {
+    pub(crate) fn new(n: usize) -> Self {
+        UnionFind { parent: (0..n as u32).collect(), size: vec![1; n] }
+    }
+
+    pub(crate) fn find(&mut self, mut x: u32) -> u32 {
+        while self.parent[x as usize] != x {
+            let gp = self.parent[self.parent[x as usize] as usize];
+            self.parent[x as usize] = gp;
+            x = gp;
+        }
+        x
+    }
+
+    pub(crate) fn union(&mut self, a: u32, b: u32) {
+        let (mut a, mut b) = (self.find(a), self.find(b));
+        if a == b {
+            return;
+        }
+        if self.size[a as usize] < self.size[b as usize] {
+            std::mem::swap(&mut a, &mut b);
+        }
+        self.parent[b as usize] = a;
+        self.size[a as usize] += self.size[b as usize];
+    }
+}

@@ -1,0 +1,118 @@
+//! [`TriMesh`]: vertex positions and triangles, the data every algorithm starts from.
+
+use std::sync::OnceLock;
+
+use crate::error::{Error, Result};
+use crate::math::Vec3;
+use crate::mesh::Connectivity;
+
+/// A triangle mesh: `f64` positions and `u32` vertex triples.
+///
+/// Construction checks only what makes the data unusable (an index out of range, more than
+/// `u32::MAX` elements); everything else a file can get wrong (NaN coordinates, repeated
+/// indices, non-manifold edges, ...) is allowed here and reported by
+/// [`validate`](crate::validate::validate), then fixed where safe by
+/// [`repair`](crate::repair::repair). Algorithms document which problems they tolerate.
+///
+/// Faces are counter-clockwise seen from outside: the face normal is
+/// `(p1 - p0) × (p2 - p0)`. The mesh is immutable; connectivity is built on first use and
+/// cached.
+///
+/// ```
+/// use trimetric::{TriMesh, Vec3};
+/// let mesh = TriMesh::new(
+///     vec![Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 1.0, 0.0)],
+///     vec![[0, 1, 2]],
+/// ).unwrap();
+/// assert_eq!(mesh.face_count(), 1);
+/// assert!((mesh.area() - 0.5).abs() < 1e-15);
+/// ```
+#[derive(Debug)]
+pub struct TriMesh {
+    positions: Vec<Vec3>,
+    faces: Vec<[u32; 3]>,
+    connectivity: OnceLock<Connectivity>,
+}
+
+impl Clone for TriMesh {
+    fn clone(&self) -> Self {
+        TriMesh {
+            positions: self.positions.clone(),
+            faces: self.faces.clone(),
+            connectivity: self.connectivity.clone(),
+        }
+    }
+}
+
+impl TriMesh {
+    /// Builds a mesh, checking that every face index names an existing vertex.
+    pub fn new(positions: Vec<Vec3>, faces: Vec<[u32; 3]>) -> Result<Self> {
+        if positions.len() > u32::MAX as usize {
+            return Err(Error::InvalidInput(format!(
+                "{} vertices: at most {} are supported",
+                positions.len(),
+                u32::MAX
+            )));
+        }
+        if faces.len() > (u32::MAX / 3) as usize {
+            return Err(Error::InvalidInput(format!(
+                "{} faces: at most {} are supported",
+                faces.len(),
+                u32::MAX / 3
+            )));
+        }
+        let n = positions.len() as u64;
+        if let Some((f, i)) = faces
+            .iter()
+            .enumerate()
+            .find_map(|(f, t)| t.iter().find(|&&i| u64::from(i) >= n).map(|&i| (f, i)))
+        {
+            return Err(Error::InvalidInput(format!(
+                "face {f} refers to vertex {i}, but the mesh has {n} vertices"
+            )));
+        }
+        Ok(TriMesh { positions, faces, connectivity: OnceLock::new() })
+    }
+
+    /// Number of vertices (including vertices no face uses).
+    pub fn vertex_count(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// Number of triangles.
+    pub fn face_count(&self) -> usize {
+        self.faces.len()
+    }
+
+    /// Vertex positions, indexed by vertex.
+    pub fn positions(&self) -> &[Vec3] {
+        &self.positions
+    }
+
+    /// Triangles as vertex triples, indexed by face.
+    pub fn faces(&self) -> &[[u32; 3]] {
+        &self.faces
+    }
+
+    /// Position of vertex `v`.
+    pub fn position(&self, v: u32) -> Vec3 {
+        self.positions[v as usize]
+    }
+
+    /// The three corner positions of face `f`.
+    pub fn triangle(&self, f: u32) -> [Vec3; 3] {
+        let [a, b, c] = self.faces[f as usize];
+        [self.position(a), self.position(b), self.position(c)]
+    }
+
+    /// Half-edge connectivity, built in O(n) on first use and cached.
+    pub fn connectivity(&self) -> &Connectivity {
+        self.connectivity
+            .get_or_init(|| Connectivity::new(self.positions.len(), &self.faces))
+    }
+
+    /// Takes the mesh apart into positions and faces.
+    pub fn into_parts(self) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+        (self.positions, self.faces)
+    }
+}

@@ -1,0 +1,1 @@
+//! Repair. (To be implemented.)
