@@ -56,7 +56,7 @@ impl TriMesh {
 
     /// Total surface area (faces with non-finite coordinates are skipped).
     pub fn area(&self) -> f64 {
-        self.face_areas().into_iter().filter(|a| a.is_finite()).sum()
+        self.face_areas().into_iter().filter(|a| a.is_finite()).sum::<f64>() + 0.0
     }
 
     /// Interior angles of face `f` at its three corners, in radians.

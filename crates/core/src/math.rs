@@ -5,8 +5,9 @@
 
 use std::ops::{Add, AddAssign, Div, Index, Mul, Neg, Sub, SubAssign};
 
-/// A point or vector in 3-D space.
+/// A point or vector in 3-D space. Serialises as the array `[x, y, z]`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(from = "[f64; 3]", into = "[f64; 3]")]
 #[repr(C)]
 pub struct Vec3 {
     pub x: f64,

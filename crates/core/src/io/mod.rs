@@ -49,6 +49,23 @@ impl VertexAttributes {
         self.scalars.iter().find(|s| s.name == name).map(|s| s.values.as_slice())
     }
 
+    /// The attributes of the listed vertices, in that order (for example after a repair
+    /// renumbered the vertices).
+    pub fn select(&self, vertices: &[u32]) -> Self {
+        let pick = |values: &[f64]| vertices.iter().map(|&v| values[v as usize]).collect();
+        VertexAttributes {
+            scalars: self
+                .scalars
+                .iter()
+                .map(|s| ScalarProperty { name: s.name.clone(), values: pick(&s.values) })
+                .collect(),
+            colors: self
+                .colors
+                .as_ref()
+                .map(|c| vertices.iter().map(|&v| c[v as usize]).collect()),
+        }
+    }
+
     /// Checks that every field has one entry per vertex.
     pub fn check_len(&self, vertex_count: usize) -> Result<()> {
         for s in &self.scalars {

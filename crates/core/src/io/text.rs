@@ -97,11 +97,11 @@ pub(crate) fn parse_int<T: std::str::FromStr>(tok: &[u8]) -> Option<T> {
 
 /// A token as text for an error message (lossy, shortened).
 pub(crate) fn show(tok: &[u8]) -> String {
-    let s = String::from_utf8_lossy(tok);
+    let s: String = String::from_utf8_lossy(tok).escape_debug().collect();
     if s.chars().count() > 40 {
         format!("{}...", s.chars().take(40).collect::<String>())
     } else {
-        s.into_owned()
+        s
     }
 }
 

@@ -359,7 +359,7 @@ fn order_fans(offsets: &[u32], unordered: &[u32], twin: &[u32]) -> Vec<u32> {
 fn order_vertex_fans(list: &[u32], twin: &[u32], out: &mut [u32]) {
     let ccw = |h: u32| valid(twin[prev(h) as usize]);
     let mut placed = 0;
-    let mut push_orbit = |start: u32, out: &mut [u32], placed: &mut usize| {
+    let push_orbit = |start: u32, out: &mut [u32], placed: &mut usize| {
         let mut h = start;
         loop {
             out[*placed] = h;

@@ -12,5 +12,4 @@ mod trimesh;
 pub use connectivity::{Connectivity, INVALID};
 pub use ring::{ClusterBuilder, RingCluster};
 pub use topology::Components;
-pub(crate) use topology::UnionFind;
 pub use trimesh::TriMesh;

@@ -19,29 +19,80 @@ impl Components {
 }
 
 impl Connectivity {
-    /// The boundary loops, each as its boundary half-edges in order (the face is on the left,
-    /// so a loop runs counter-clockwise around its face side). Loops are walked fan by fan,
-    /// so two loops that touch at a bow-tie vertex stay two loops.
+    /// The boundary loops: the connected curves formed by boundary edges, each as a closed
+    /// walk of boundary half-edges (the face is on the left). Where loops touch at a
+    /// non-manifold (bow-tie) vertex they form one curve, and its walk passes through that
+    /// vertex more than once; after [`repair`](crate::repair::repair) splits the vertex they
+    /// become separate loops.
     pub fn boundary_loops(&self) -> Vec<Vec<u32>> {
+        let cycles = self.boundary_cycles();
+        let mut sets = UnionFind::new(cycles.len());
+        let mut owner = vec![INVALID; self.vertex_count()];
+        for (c, cycle) in cycles.iter().enumerate() {
+            for &h in cycle {
+                let v = &mut owner[self.origin(h) as usize];
+                if *v == INVALID {
+                    *v = c as u32;
+                } else {
+                    sets.union(*v, c as u32);
+                }
+            }
+        }
+        let mut groups: Vec<Vec<usize>> = Vec::new();
+        let mut group_of = vec![INVALID; cycles.len()];
+        for c in 0..cycles.len() {
+            let r = sets.find(c as u32) as usize;
+            if group_of[r] == INVALID {
+                group_of[r] = groups.len() as u32;
+                groups.push(Vec::new());
+            }
+            groups[group_of[r] as usize].push(c);
+        }
+        groups.into_iter().map(|g| self.splice_cycles(&cycles, g)).collect()
+    }
+
+    /// Joins cycles that share vertices into one closed walk, inserting each cycle where it
+    /// meets the walk built so far.
+    fn splice_cycles(&self, cycles: &[Vec<u32>], mut group: Vec<usize>) -> Vec<u32> {
+        let mut walk = cycles[group.remove(0)].clone();
+        while !group.is_empty() {
+            let found = group.iter().enumerate().find_map(|(k, &c)| {
+                cycles[c].iter().enumerate().find_map(|(j, &h)| {
+                    let v = self.origin(h);
+                    walk.iter().position(|&g| self.origin(g) == v).map(|i| (k, c, i, j))
+                })
+            });
+            let Some((k, c, i, j)) = found else { break };
+            let other = &cycles[c];
+            let rotated = other[j..].iter().chain(&other[..j]).copied();
+            walk.splice(i..i, rotated);
+            group.remove(k);
+        }
+        walk
+    }
+
+    /// Boundary cycles walked fan by fan: at a bow-tie vertex each fan's boundary continues
+    /// within that fan.
+    fn boundary_cycles(&self) -> Vec<Vec<u32>> {
         let mut seen = vec![false; self.halfedge_count()];
-        let mut loops = Vec::new();
+        let mut cycles = Vec::new();
         for start in 0..self.halfedge_count() as u32 {
             if seen[start as usize] || !self.is_boundary_halfedge(start) {
                 continue;
             }
-            let mut ring = Vec::new();
+            let mut cycle = Vec::new();
             let mut h = start;
             while !seen[h as usize] {
                 seen[h as usize] = true;
-                ring.push(h);
+                cycle.push(h);
                 match self.next_boundary_halfedge(h) {
                     Some(n) => h = n,
                     None => break,
                 }
             }
-            loops.push(ring);
+            cycles.push(cycle);
         }
-        loops
+        cycles
     }
 
     /// The boundary half-edge that follows boundary half-edge `h` around the same fan of its
@@ -117,17 +168,17 @@ impl Connectivity {
 }
 
 /// Disjoint sets with path halving and union by size.
-pub(crate) struct UnionFind {
+struct UnionFind {
     parent: Vec<u32>,
     size: Vec<u32>,
 }
 
 impl UnionFind {
-    pub(crate) fn new(n: usize) -> Self {
+    fn new(n: usize) -> Self {
         UnionFind { parent: (0..n as u32).collect(), size: vec![1; n] }
     }
 
-    pub(crate) fn find(&mut self, mut x: u32) -> u32 {
+    fn find(&mut self, mut x: u32) -> u32 {
         while self.parent[x as usize] != x {
             let gp = self.parent[self.parent[x as usize] as usize];
             self.parent[x as usize] = gp;
@@ -136,7 +187,7 @@ impl UnionFind {
         x
     }
 
-    pub(crate) fn union(&mut self, a: u32, b: u32) {
+    fn union(&mut self, a: u32, b: u32) {
         let (mut a, mut b) = (self.find(a), self.find(b));
         if a == b {
             return;

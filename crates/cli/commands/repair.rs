@@ -1,0 +1,51 @@
+//! `trimetric repair`: fix what is safe to fix, write the result, say what was done.
+
+use std::fmt::Write as _;
+
+use anyhow::Result;
+use serde::Serialize;
+use trimetric::repair::{self, Action, RepairOptions};
+use trimetric::validate::{self, Report};
+
+use crate::cli::RepairArgs;
+use crate::output;
+use crate::progress::Steps;
+
+#[derive(Serialize)]
+struct RepairJson<'a> {
+    input: String,
+    output: String,
+    actions: &'a [Action],
+    result: &'a Report,
+}
+
+pub fn run(args: RepairArgs, mut steps: Steps) -> Result<()> {
+    trimetric::io::atomic::refuse_overwrite(&args.out.output, &[&args.mesh])?;
+    let (mesh, attributes, _) = super::read(&args.mesh, &mut steps)?;
+    let options = RepairOptions { largest_component: args.largest_component };
+    let (fixed, _) = steps.run("repairing", || repair::repair(&mesh, options));
+    let attributes = attributes.select(&fixed.vertex_origin);
+    let (report, _) = steps.run("validating the result", || validate::validate(&fixed.mesh));
+    super::write(&args.out, &[&args.mesh], &fixed.mesh, &attributes, &mut steps)?;
+    drop(steps);
+    if args.json {
+        return output::print_json(&RepairJson {
+            input: args.mesh.display().to_string(),
+            output: args.out.output.display().to_string(),
+            actions: &fixed.actions,
+            result: &report,
+        });
+    }
+    let mut s = actions_text(&fixed.actions);
+    writeln!(s, "wrote {}", args.out.output.display())?;
+    s.push_str(&super::info::report_text(&args.out.output.display().to_string(), &report));
+    output::print(&s)
+}
+
+/// The actions of a repair as text, one per line.
+pub fn actions_text(actions: &[Action]) -> String {
+    if actions.is_empty() {
+        return "nothing to repair\n".to_string();
+    }
+    actions.iter().map(|a| format!("{}\n", a.description)).collect()
+}

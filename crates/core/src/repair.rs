@@ -1,1 +1,0 @@
-//! Repair. (To be implemented.)
