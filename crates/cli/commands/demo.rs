@@ -28,7 +28,9 @@ pub fn run(args: DemoArgs, mut steps: Steps) -> Result<()> {
     let (parsed, _) = steps.run("reading the sample", || io::parse(SAMPLE, Format::Ply));
     let (mesh, _) = parsed?;
     let (report, _) = steps.run("validating", || validate::validate(&mesh));
-    let (fixed, _) = steps.run("trying a repair", || repair::repair(&mesh, RepairOptions::default()));
+    let (fixed, _) = steps.run("trying a repair", || {
+        repair::repair(&mesh, RepairOptions::default())
+    });
     drop(steps);
     if args.json {
         return output::print_json(&DemoJson {

@@ -34,8 +34,16 @@ pub fn run(args: InfoArgs, mut steps: Steps) -> Result<()> {
     drop(steps);
     let file = args.mesh.display().to_string();
     if args.json {
-        let timings = Timings { read_seconds, connectivity_seconds, validate_seconds };
-        output::print_json(&InfoJson { file, report: &report, timings })
+        let timings = Timings {
+            read_seconds,
+            connectivity_seconds,
+            validate_seconds,
+        };
+        output::print_json(&InfoJson {
+            file,
+            report: &report,
+            timings,
+        })
     } else {
         output::print(&report_text(&file, &report))
     }
@@ -50,11 +58,20 @@ pub fn report_text(file: &str, r: &Report) -> String {
     writeln!(s, "  faces                {}", r.faces).unwrap();
     writeln!(s, "  edges                {}", r.edges).unwrap();
     writeln!(s, "  components           {}", r.components).unwrap();
-    writeln!(s, "  boundary loops       {} ({} edges)", r.boundary_loops, r.boundary_edges).unwrap();
+    writeln!(
+        s,
+        "  boundary loops       {} ({} edges)",
+        r.boundary_loops, r.boundary_edges
+    )
+    .unwrap();
     writeln!(s, "  euler characteristic {}", r.euler_characteristic).unwrap();
     match r.genus {
         Some(g) => writeln!(s, "  genus                {g}").unwrap(),
-        None => writeln!(s, "  genus                undefined (not an orientable manifold)").unwrap(),
+        None => writeln!(
+            s,
+            "  genus                undefined (not an orientable manifold)"
+        )
+        .unwrap(),
     }
     writeln!(s, "  closed               {}", yes_no(r.closed)).unwrap();
     writeln!(s, "  area                 {:.6}", r.area).unwrap();
@@ -83,13 +100,19 @@ pub fn report_text(file: &str, r: &Report) -> String {
             let examples = if examples.is_empty() {
                 String::new()
             } else {
-                format!(" (e.g. {} {})", element.trim_matches('"'), examples.join(", "))
+                format!(
+                    " (e.g. {} {})",
+                    element.trim_matches('"'),
+                    examples.join(", ")
+                )
             };
             writeln!(
                 s,
                 "    {:<9} {:<26} {:>7}  {}{}",
                 severity.trim_matches('"'),
-                serde_json::to_string(&p.kind).unwrap_or_default().trim_matches('"'),
+                serde_json::to_string(&p.kind)
+                    .unwrap_or_default()
+                    .trim_matches('"'),
                 p.count,
                 p.description,
                 examples

@@ -44,8 +44,14 @@ fn write(
     steps: &mut Steps,
 ) -> Result<()> {
     io::atomic::refuse_overwrite(&out.output, inputs)?;
-    let encoding = if out.ascii { Encoding::Ascii } else { Encoding::Binary };
+    let encoding = if out.ascii {
+        Encoding::Ascii
+    } else {
+        Encoding::Binary
+    };
     let name = format!("writing {}", out.output.display());
-    steps.run(&name, || io::write(&out.output, mesh, attributes, encoding)).0?;
+    steps
+        .run(&name, || io::write(&out.output, mesh, attributes, encoding))
+        .0?;
     Ok(())
 }

@@ -22,11 +22,19 @@ struct RepairJson<'a> {
 pub fn run(args: RepairArgs, mut steps: Steps) -> Result<()> {
     trimetric::io::atomic::refuse_overwrite(&args.out.output, &[&args.mesh])?;
     let (mesh, attributes, _) = super::read(&args.mesh, &mut steps)?;
-    let options = RepairOptions { largest_component: args.largest_component };
+    let options = RepairOptions {
+        largest_component: args.largest_component,
+    };
     let (fixed, _) = steps.run("repairing", || repair::repair(&mesh, options));
     let attributes = attributes.select(&fixed.vertex_origin);
     let (report, _) = steps.run("validating the result", || validate::validate(&fixed.mesh));
-    super::write(&args.out, &[&args.mesh], &fixed.mesh, &attributes, &mut steps)?;
+    super::write(
+        &args.out,
+        &[&args.mesh],
+        &fixed.mesh,
+        &attributes,
+        &mut steps,
+    )?;
     drop(steps);
     if args.json {
         return output::print_json(&RepairJson {
@@ -38,7 +46,10 @@ pub fn run(args: RepairArgs, mut steps: Steps) -> Result<()> {
     }
     let mut s = actions_text(&fixed.actions);
     writeln!(s, "wrote {}", args.out.output.display())?;
-    s.push_str(&super::info::report_text(&args.out.output.display().to_string(), &report));
+    s.push_str(&super::info::report_text(
+        &args.out.output.display().to_string(),
+        &report,
+    ));
     output::print(&s)
 }
 
@@ -47,5 +58,8 @@ pub fn actions_text(actions: &[Action]) -> String {
     if actions.is_empty() {
         return "nothing to repair\n".to_string();
     }
-    actions.iter().map(|a| format!("{}\n", a.description)).collect()
+    actions
+        .iter()
+        .map(|a| format!("{}\n", a.description))
+        .collect()
 }

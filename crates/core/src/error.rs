@@ -14,7 +14,10 @@ pub enum Location {
     Line(u64),
     /// A byte offset into a binary file, with the element being read when known
     /// (for example `vertex 12 of 5000`).
-    Byte { offset: u64, element: Option<String> },
+    Byte {
+        offset: u64,
+        element: Option<String>,
+    },
     /// The file's header.
     Header,
 }
@@ -23,8 +26,14 @@ impl fmt::Display for Location {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Location::Line(n) => write!(f, "line {n}"),
-            Location::Byte { offset, element: Some(e) } => write!(f, "byte {offset} ({e})"),
-            Location::Byte { offset, element: None } => write!(f, "byte {offset}"),
+            Location::Byte {
+                offset,
+                element: Some(e),
+            } => write!(f, "byte {offset} ({e})"),
+            Location::Byte {
+                offset,
+                element: None,
+            } => write!(f, "byte {offset}"),
             Location::Header => write!(f, "header"),
         }
     }
@@ -44,12 +53,20 @@ pub struct ParseError {
 impl ParseError {
     /// An error at a location, not yet tied to a file.
     pub fn at(location: Location, message: impl Into<String>) -> Self {
-        ParseError { path: None, location: Some(location), message: message.into() }
+        ParseError {
+            path: None,
+            location: Some(location),
+            message: message.into(),
+        }
     }
 
     /// An error about the whole input, not yet tied to a file.
     pub fn whole(message: impl Into<String>) -> Self {
-        ParseError { path: None, location: None, message: message.into() }
+        ParseError {
+            path: None,
+            location: None,
+            message: message.into(),
+        }
     }
 }
 
@@ -91,7 +108,10 @@ pub enum Error {
 impl Error {
     /// Wraps an I/O error with the path it concerns.
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        Error::Io { path: path.into(), source }
+        Error::Io {
+            path: path.into(),
+            source,
+        }
     }
 }
 

@@ -51,12 +51,19 @@ impl TriMesh {
 
     /// Areas of all faces.
     pub fn face_areas(&self) -> Vec<f64> {
-        (0..self.face_count() as u32).into_par_iter().map(|f| self.face_area(f)).collect()
+        (0..self.face_count() as u32)
+            .into_par_iter()
+            .map(|f| self.face_area(f))
+            .collect()
     }
 
     /// Total surface area (faces with non-finite coordinates are skipped).
     pub fn area(&self) -> f64 {
-        self.face_areas().into_iter().filter(|a| a.is_finite()).sum::<f64>() + 0.0
+        self.face_areas()
+            .into_iter()
+            .filter(|a| a.is_finite())
+            .sum::<f64>()
+            + 0.0
     }
 
     /// Interior angles of face `f` at its three corners, in radians.
@@ -71,7 +78,9 @@ impl TriMesh {
         let mut sum = vec![Vec3::ZERO; self.vertex_count()];
         for f in 0..self.face_count() as u32 {
             let area_vector = self.face_area_vector(f);
-            let Some(n) = area_vector.normalized() else { continue };
+            let Some(n) = area_vector.normalized() else {
+                continue;
+            };
             let corners = self.faces()[f as usize];
             let weights = match weighting {
                 NormalWeighting::Uniform => [1.0; 3],
@@ -82,7 +91,9 @@ impl TriMesh {
                 sum[*v as usize] += n * w;
             }
         }
-        sum.into_iter().map(|s| s.normalized().unwrap_or(Vec3::ZERO)).collect()
+        sum.into_iter()
+            .map(|s| s.normalized().unwrap_or(Vec3::ZERO))
+            .collect()
     }
 
     /// Length of edge `e` of the mesh's connectivity.

@@ -59,8 +59,14 @@ impl SurfacePoint {
                     [i, j] => {
                         let conn = mesh.connectivity();
                         // Side (i, j) of the face is half-edge 3 f + i when j follows i.
-                        let (from, to) = if (i + 1) % 3 == *j { (*i, *j) } else { (*j, *i) };
-                        let Some(edge) = conn.edge(3 * face + from as u32) else { return self };
+                        let (from, to) = if (i + 1) % 3 == *j {
+                            (*i, *j)
+                        } else {
+                            (*j, *i)
+                        };
+                        let Some(edge) = conn.edge(3 * face + from as u32) else {
+                            return self;
+                        };
                         let [a, _] = conn.edge_vertices(edge);
                         let s = bary[to] / (bary[from] + bary[to]);
                         let t = if a == corners[from] { s } else { 1.0 - s };

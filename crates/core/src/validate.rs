@@ -165,7 +165,9 @@ pub fn validate(mesh: &TriMesh) -> Report {
     let conn = mesh.connectivity();
     let loops = conn.boundary_loops();
     let components = conn.components();
-    let boundary_edges = (0..conn.edge_count() as u32).filter(|&e| conn.is_boundary_edge(e)).count();
+    let boundary_edges = (0..conn.edge_count() as u32)
+        .filter(|&e| conn.is_boundary_edge(e))
+        .count();
     let chi = conn.euler_characteristic();
     let mut problems = Vec::new();
     let mut add = |kind, element, (ids, count): (Vec<u32>, usize)| {
@@ -188,8 +190,14 @@ pub fn validate(mesh: &TriMesh) -> Report {
         add(ProblemKind::NoFaces, ElementKind::Face, (vec![], 1));
     }
     let non_finite = find(vertices.clone(), |&v| !mesh.position(v).is_finite());
-    add(ProblemKind::NonFiniteCoordinates, ElementKind::Vertex, non_finite);
-    let repeated = find(faces.clone(), |&f| has_repeated_index(mesh.faces()[f as usize]));
+    add(
+        ProblemKind::NonFiniteCoordinates,
+        ElementKind::Vertex,
+        non_finite,
+    );
+    let repeated = find(faces.clone(), |&f| {
+        has_repeated_index(mesh.faces()[f as usize])
+    });
     add(ProblemKind::RepeatedIndexFaces, ElementKind::Face, repeated);
     let shape = face_shapes(mesh);
     let zero = find(faces.clone(), |&f| shape[f as usize] == FaceShape::ZeroArea);
@@ -201,18 +209,35 @@ pub fn validate(mesh: &TriMesh) -> Report {
     add(ProblemKind::DuplicateFaces, ElementKind::Face, dup_faces);
     let first_vertex = duplicate_vertices(mesh.positions());
     let dup_vertices = find(vertices.clone(), |&v| first_vertex[v as usize] != v);
-    add(ProblemKind::DuplicateVertices, ElementKind::Vertex, dup_vertices);
+    add(
+        ProblemKind::DuplicateVertices,
+        ElementKind::Vertex,
+        dup_vertices,
+    );
     let unused = find(vertices.clone(), |&v| conn.is_unused_vertex(v));
     add(ProblemKind::UnusedVertices, ElementKind::Vertex, unused);
     let non_manifold = find(edges.clone(), |&e| conn.edge_face_count(e) > 2);
     let non_manifold_count = non_manifold.1;
-    add(ProblemKind::NonManifoldEdges, ElementKind::Edge, non_manifold);
+    add(
+        ProblemKind::NonManifoldEdges,
+        ElementKind::Edge,
+        non_manifold,
+    );
     let flipped = find(edges, |&e| {
         conn.edge_face_count(e) == 2 && !conn.is_consistently_oriented_edge(e)
     });
-    add(ProblemKind::InconsistentOrientation, ElementKind::Edge, flipped);
+    add(
+        ProblemKind::InconsistentOrientation,
+        ElementKind::Edge,
+        flipped,
+    );
     let orient = orientation::propagate(mesh);
-    let conflicts = orient.conflict_faces.iter().take(MAX_EXAMPLES).copied().collect();
+    let conflicts = orient
+        .conflict_faces
+        .iter()
+        .take(MAX_EXAMPLES)
+        .copied()
+        .collect();
     add(
         ProblemKind::NonOrientableComponents,
         ElementKind::Face,
@@ -221,15 +246,27 @@ pub fn validate(mesh: &TriMesh) -> Report {
     let fans = find(vertices, |&v| conn.fan_count(v) > 1);
     let fan_count_vertices = fans.1;
     add(ProblemKind::NonManifoldVertices, ElementKind::Vertex, fans);
-    let loop_starts = loops.iter().take(MAX_EXAMPLES).map(|l| conn.origin(l[0])).collect();
-    add(ProblemKind::BoundaryLoops, ElementKind::Vertex, (loop_starts, loops.len()));
+    let loop_starts = loops
+        .iter()
+        .take(MAX_EXAMPLES)
+        .map(|l| conn.origin(l[0]))
+        .collect();
+    add(
+        ProblemKind::BoundaryLoops,
+        ElementKind::Vertex,
+        (loop_starts, loops.len()),
+    );
     if components.count() > 1 {
         let small = (1..components.count() as u32)
             .filter_map(|c| components.face_component.iter().position(|&x| x == c))
             .take(MAX_EXAMPLES)
             .map(|f| f as u32)
             .collect();
-        add(ProblemKind::MultipleComponents, ElementKind::Face, (small, components.count()));
+        add(
+            ProblemKind::MultipleComponents,
+            ElementKind::Face,
+            (small, components.count()),
+        );
     }
     problems.sort_by(|a, b| b.severity.cmp(&a.severity));
 
@@ -237,9 +274,7 @@ pub fn validate(mesh: &TriMesh) -> Report {
         && orient.non_orientable_components == 0
         && fan_count_vertices == 0
         && mesh.face_count() > 0;
-    let genus = manifold.then(|| {
-        (2 * components.count() as i64 - chi - loops.len() as i64) / 2
-    });
+    let genus = manifold.then(|| (2 * components.count() as i64 - chi - loops.len() as i64) / 2);
     Report {
         vertices: mesh.vertex_count(),
         faces: mesh.face_count(),
@@ -270,21 +305,38 @@ fn find(range: std::ops::Range<u32>, pred: impl Fn(&u32) -> bool) -> (Vec<u32>, 
     (examples, count)
 }
 
-fn problem(kind: ProblemKind, element: ElementKind, count: usize, examples: Vec<Example>) -> Problem {
+fn problem(
+    kind: ProblemKind,
+    element: ElementKind,
+    count: usize,
+    examples: Vec<Example>,
+) -> Problem {
     use ProblemKind::*;
     let (severity, description) = match kind {
         NoFaces => (Severity::Error, "the mesh has no faces".to_string()),
-        NonFiniteCoordinates => (Severity::Error, "vertices with NaN or infinite coordinates".into()),
-        RepeatedIndexFaces => (Severity::Warning, "faces that name the same vertex twice".into()),
+        NonFiniteCoordinates => (
+            Severity::Error,
+            "vertices with NaN or infinite coordinates".into(),
+        ),
+        RepeatedIndexFaces => (
+            Severity::Warning,
+            "faces that name the same vertex twice".into(),
+        ),
         ZeroAreaFaces => (Severity::Warning, "faces of zero area".into()),
         NeedleFaces => (
             Severity::Note,
             format!("faces with an angle below {NEEDLE_ANGLE_DEGREES} degree (slivers)"),
         ),
         DuplicateFaces => (Severity::Warning, "faces repeating an earlier face".into()),
-        DuplicateVertices => (Severity::Warning, "vertices at the position of an earlier vertex".into()),
+        DuplicateVertices => (
+            Severity::Warning,
+            "vertices at the position of an earlier vertex".into(),
+        ),
         UnusedVertices => (Severity::Warning, "vertices that no face uses".into()),
-        NonManifoldEdges => (Severity::Error, "edges shared by more than two faces".into()),
+        NonManifoldEdges => (
+            Severity::Error,
+            "edges shared by more than two faces".into(),
+        ),
         InconsistentOrientation => (
             Severity::Warning,
             "edges whose two faces disagree about orientation".into(),
@@ -297,7 +349,14 @@ fn problem(kind: ProblemKind, element: ElementKind, count: usize, examples: Vec<
         BoundaryLoops => (Severity::Note, "boundary loops (holes or open rims)".into()),
         MultipleComponents => (Severity::Note, "connected components".into()),
     };
-    Problem { kind, count, examples, element, severity, description }
+    Problem {
+        kind,
+        count,
+        examples,
+        element,
+        severity,
+        description,
+    }
 }
 
 /// True when a face names one vertex twice.

@@ -1,1 +1,9 @@
+//! The library's integration tests: one binary, one module per topic.
+
+mod common;
+mod connectivity;
 mod io;
+mod properties;
+mod repair;
+mod shared_data;
+mod validate;

@@ -54,6 +54,9 @@ fn same_file(a: &Path, b: &Path) -> bool {
 
 /// `dir/.name.<pid>.tmp` beside the target, so the rename stays on one file system.
 fn temporary_path(path: &Path) -> PathBuf {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
 }

@@ -46,7 +46,10 @@ impl VertexAttributes {
 
     /// The scalar field called `name`, if present.
     pub fn scalar(&self, name: &str) -> Option<&[f64]> {
-        self.scalars.iter().find(|s| s.name == name).map(|s| s.values.as_slice())
+        self.scalars
+            .iter()
+            .find(|s| s.name == name)
+            .map(|s| s.values.as_slice())
     }
 
     /// The attributes of the listed vertices, in that order (for example after a repair
@@ -57,7 +60,10 @@ impl VertexAttributes {
             scalars: self
                 .scalars
                 .iter()
-                .map(|s| ScalarProperty { name: s.name.clone(), values: pick(&s.values) })
+                .map(|s| ScalarProperty {
+                    name: s.name.clone(),
+                    values: pick(&s.values),
+                })
                 .collect(),
             colors: self
                 .colors
@@ -164,13 +170,15 @@ pub fn read(path: impl AsRef<Path>) -> Result<TriMesh> {
 pub fn read_with_attributes(path: impl AsRef<Path>) -> Result<(TriMesh, VertexAttributes)> {
     let path = path.as_ref();
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    let format = Format::from_path(path).or_else(|| Format::sniff(&bytes)).ok_or_else(|| {
-        Error::Parse(ParseError {
-            path: Some(path.to_path_buf()),
-            location: None,
-            message: "unknown mesh format: expected a .ply, .obj, .stl or .off file".into(),
-        })
-    })?;
+    let format = Format::from_path(path)
+        .or_else(|| Format::sniff(&bytes))
+        .ok_or_else(|| {
+            Error::Parse(ParseError {
+                path: Some(path.to_path_buf()),
+                location: None,
+                message: "unknown mesh format: expected a .ply, .obj, .stl or .off file".into(),
+            })
+        })?;
     parse(&bytes, format).map_err(|e| match e {
         Error::Parse(mut p) => {
             p.path = Some(path.to_path_buf());

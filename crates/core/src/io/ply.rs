@@ -157,10 +157,17 @@ fn parse_header(bytes: &[u8]) -> Result<Header> {
                     return Err(header_error(n, "'element' needs a name and a count"));
                 };
                 let count = text::parse_int::<u64>(count).ok_or_else(|| {
-                    header_error(n, format!("element count '{}' is not a number", text::show(count)))
+                    header_error(
+                        n,
+                        format!("element count '{}' is not a number", text::show(count)),
+                    )
                 })?;
                 let name = String::from_utf8_lossy(name).into_owned();
-                elements.push(Element { name, count, properties: Vec::new() });
+                elements.push(Element {
+                    name,
+                    count,
+                    properties: Vec::new(),
+                });
             }
             b"property" => {
                 let element = elements
@@ -203,14 +210,22 @@ fn parse_property<'a>(n: u64, tok: &mut impl Iterator<Item = &'a [u8]>) -> Resul
         let count = scalar(tok.next())?;
         let item = scalar(tok.next())?;
         if !count.is_integer() {
-            return Err(header_error(n, "a list's count type must be an integer type"));
+            return Err(header_error(
+                n,
+                "a list's count type must be an integer type",
+            ));
         }
         PropertyKind::List { count, item }
     } else {
         PropertyKind::Scalar(scalar(first)?)
     };
-    let name = tok.next().ok_or_else(|| header_error(n, "'property' needs a name"))?;
-    Ok(Property { name: String::from_utf8_lossy(name).into_owned(), kind })
+    let name = tok
+        .next()
+        .ok_or_else(|| header_error(n, "'property' needs a name"))?;
+    Ok(Property {
+        name: String::from_utf8_lossy(name).into_owned(),
+        kind,
+    })
 }
 
 /// A source of property values: binary bytes or ascii tokens.
@@ -255,7 +270,10 @@ impl Binary<'_> {
     fn take(&mut self, n: usize, what: &dyn Fn() -> String) -> Result<&[u8]> {
         if self.bytes.len() - self.pos < n {
             return Err(ParseError::at(
-                Location::Byte { offset: self.bytes.len() as u64, element: Some(what()) },
+                Location::Byte {
+                    offset: self.bytes.len() as u64,
+                    element: Some(what()),
+                },
                 "the file ends in the middle of the data (truncated file?)",
             )
             .into());
@@ -269,7 +287,11 @@ impl Binary<'_> {
 macro_rules! decode {
     ($t:ty, $bytes:expr, $big:expr) => {{
         let a = $bytes.try_into().unwrap();
-        (if $big { <$t>::from_be_bytes(a) } else { <$t>::from_le_bytes(a) }) as f64
+        (if $big {
+            <$t>::from_be_bytes(a)
+        } else {
+            <$t>::from_le_bytes(a)
+        }) as f64
     }};
 }
 
@@ -329,7 +351,10 @@ impl<'a> Ascii<'a> {
             let Some((_, line)) = self.lines.next() else {
                 return Err(ParseError::at(
                     Location::Line(self.lines.line()),
-                    format!("the file ends in the middle of {} (truncated file?)", what()),
+                    format!(
+                        "the file ends in the middle of {} (truncated file?)",
+                        what()
+                    ),
                 )
                 .into());
             };
@@ -351,7 +376,12 @@ impl Values for Ascii<'_> {
         x.ok_or_else(|| {
             ParseError::at(
                 Location::Line(self.lines.line()),
-                format!("{}: '{}' is not a valid {:?} value", what(), text::show(t), ty),
+                format!(
+                    "{}: '{}' is not a valid {:?} value",
+                    what(),
+                    text::show(t),
+                    ty
+                ),
             )
             .into()
         })
@@ -371,7 +401,11 @@ impl Values for Ascii<'_> {
 }
 
 /// Reads a list's length, rejecting negative or absurd counts.
-fn list_len(src: &mut (impl Values + ?Sized), count: Scalar, what: &dyn Fn() -> String) -> Result<u64> {
+fn list_len(
+    src: &mut (impl Values + ?Sized),
+    count: Scalar,
+    what: &dyn Fn() -> String,
+) -> Result<u64> {
     let n = src.value(count, what)?;
     if n < 0.0 {
         return Err(ParseError::whole(format!("{}: negative list length {n}", what())).into());
@@ -453,7 +487,9 @@ fn read_vertices(
                 }
             }
         }
-        parsed.positions.push(Vec3::new(values[x], values[y], values[z]));
+        parsed
+            .positions
+            .push(Vec3::new(values[x], values[y], values[z]));
         for (s, &p) in scalars.iter_mut().zip(&extra) {
             s.values.push(values[p]);
         }
@@ -489,7 +525,10 @@ fn read_faces(
         .iter()
         .find_map(|n| element.property(n))
         .or_else(|| {
-            element.properties.iter().position(|p| matches!(p.kind, PropertyKind::List { .. }))
+            element
+                .properties
+                .iter()
+                .position(|p| matches!(p.kind, PropertyKind::List { .. }))
         })
         .ok_or_else(|| {
             ParseError::at(
@@ -564,7 +603,11 @@ fn triangulate_polygon(
 fn decode_strips(strip: &[u32], faces: &mut Vec<[u32; 3]>) {
     for run in strip.split(|&i| i == u32::MAX) {
         for (k, w) in run.windows(3).enumerate() {
-            let t = if k % 2 == 0 { [w[0], w[1], w[2]] } else { [w[1], w[0], w[2]] };
+            let t = if k % 2 == 0 {
+                [w[0], w[1], w[2]]
+            } else {
+                [w[1], w[0], w[2]]
+            };
             if t[0] != t[1] && t[1] != t[2] && t[0] != t[2] {
                 faces.push(t);
             }
@@ -612,14 +655,23 @@ pub(crate) fn write(
         Encoding::Ascii => "ascii",
         Encoding::Binary => "binary_little_endian",
     };
-    writeln!(out, "ply\nformat {format} 1.0\ncomment written by trimetric")?;
+    writeln!(
+        out,
+        "ply\nformat {format} 1.0\ncomment written by trimetric"
+    )?;
     writeln!(out, "element vertex {}", mesh.vertex_count())?;
-    writeln!(out, "property double x\nproperty double y\nproperty double z")?;
+    writeln!(
+        out,
+        "property double x\nproperty double y\nproperty double z"
+    )?;
     for s in &attributes.scalars {
         writeln!(out, "property double {}", s.name)?;
     }
     if attributes.colors.is_some() {
-        writeln!(out, "property uchar red\nproperty uchar green\nproperty uchar blue")?;
+        writeln!(
+            out,
+            "property uchar red\nproperty uchar green\nproperty uchar blue"
+        )?;
     }
     writeln!(out, "element face {}", mesh.face_count())?;
     writeln!(out, "property list uchar int vertex_indices\nend_header")?;

@@ -11,7 +11,11 @@ pub(crate) struct Lines<'a> {
 impl<'a> Lines<'a> {
     /// Lines of `bytes`, numbered from `first_line`.
     pub(crate) fn new(bytes: &'a [u8], first_line: u64) -> Self {
-        Lines { bytes, pos: 0, line: first_line.saturating_sub(1) }
+        Lines {
+            bytes,
+            pos: 0,
+            line: first_line.saturating_sub(1),
+        }
     }
 
     /// Byte offset of the next line in the buffer given to [`Lines::new`].
@@ -33,10 +37,17 @@ impl<'a> Iterator for Lines<'a> {
             return None;
         }
         let rest = &self.bytes[self.pos..];
-        let end = rest.iter().position(|&b| b == b'\n' || b == b'\r').unwrap_or(rest.len());
+        let end = rest
+            .iter()
+            .position(|&b| b == b'\n' || b == b'\r')
+            .unwrap_or(rest.len());
         let mut step = end;
         if end < rest.len() {
-            step += if rest[end] == b'\r' && rest.get(end + 1) == Some(&b'\n') { 2 } else { 1 };
+            step += if rest[end] == b'\r' && rest.get(end + 1) == Some(&b'\n') {
+                2
+            } else {
+                1
+            };
         }
         self.pos += step;
         self.line += 1;
@@ -46,7 +57,8 @@ impl<'a> Iterator for Lines<'a> {
 
 /// Whitespace-separated tokens of a line.
 pub(crate) fn tokens(line: &[u8]) -> impl Iterator<Item = &[u8]> {
-    line.split(|b| b.is_ascii_whitespace()).filter(|t| !t.is_empty())
+    line.split(|b| b.is_ascii_whitespace())
+        .filter(|t| !t.is_empty())
 }
 
 /// The line without a trailing `#` comment.
@@ -81,7 +93,9 @@ pub(crate) fn parse_f64(tok: &[u8]) -> Option<f64> {
     let special = upper.split_once(".#").map(|(_, kind)| kind.to_string())?;
     let value = if special.starts_with("INF") {
         f64::INFINITY
-    } else if special.starts_with("IND") || special.starts_with("QNAN") || special.starts_with("SNAN")
+    } else if special.starts_with("IND")
+        || special.starts_with("QNAN")
+        || special.starts_with("SNAN")
     {
         f64::NAN
     } else {

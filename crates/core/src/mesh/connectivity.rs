@@ -59,14 +59,22 @@ impl Connectivity {
             .into_par_iter()
             .map(|h| {
                 if !usable(h) {
-                    return EdgeScan { twin: INVALID, representative: INVALID, count: 0 };
+                    return EdgeScan {
+                        twin: INVALID,
+                        representative: INVALID,
+                        count: 0,
+                    };
                 }
                 let (a, b) = (corners[h], target(h as u32));
                 let out = |v: u32| {
                     &unordered[vertex_offsets[v as usize] as usize
                         ..vertex_offsets[v as usize + 1] as usize]
                 };
-                let mut scan = EdgeScan { twin: INVALID, representative: h as u32, count: 0 };
+                let mut scan = EdgeScan {
+                    twin: INVALID,
+                    representative: h as u32,
+                    count: 0,
+                };
                 let mut opposite = 0;
                 for &g in out(b).iter().filter(|&&g| target(g) == a) {
                     opposite += 1;
@@ -103,7 +111,15 @@ impl Connectivity {
         }
         let twin: Vec<u32> = scans.iter().map(|s| s.twin).collect();
         let outgoing = order_fans(&vertex_offsets, &unordered, &twin);
-        Connectivity { corners, twin, edge, edge_halfedge, edge_faces, vertex_offsets, outgoing }
+        Connectivity {
+            corners,
+            twin,
+            edge,
+            edge_halfedge,
+            edge_faces,
+            vertex_offsets,
+            outgoing,
+        }
     }
 
     /// Number of vertices (used or not).
@@ -252,8 +268,13 @@ impl Connectivity {
 
     /// True when `v` lies on a boundary edge.
     pub fn is_boundary_vertex(&self, v: u32) -> bool {
-        self.outgoing(v).iter().any(|&h| self.is_boundary_halfedge(h))
-            || self.outgoing(v).iter().any(|&h| self.is_boundary_halfedge(prev(h)))
+        self.outgoing(v)
+            .iter()
+            .any(|&h| self.is_boundary_halfedge(h))
+            || self
+                .outgoing(v)
+                .iter()
+                .any(|&h| self.is_boundary_halfedge(prev(h)))
     }
 
     /// The neighbouring vertices of `v` in counter-clockwise order, fan by fan. An open fan
@@ -281,7 +302,11 @@ impl Connectivity {
             let own = self.edge(h);
             // The incoming edge is listed here only if no outgoing half-edge of v covers it,
             // which is the case exactly when it has no twin.
-            let extra = self.twin(incoming).is_none().then(|| self.edge(incoming)).flatten();
+            let extra = self
+                .twin(incoming)
+                .is_none()
+                .then(|| self.edge(incoming))
+                .flatten();
             own.into_iter().chain(extra)
         })
     }
@@ -349,9 +374,12 @@ fn order_fans(offsets: &[u32], unordered: &[u32], twin: &[u32]) -> Vec<u32> {
         chunks.push(head);
         rest = tail;
     }
-    chunks.into_par_iter().zip(ranges.par_iter()).for_each(|(out, &(a, b))| {
-        order_vertex_fans(&unordered[a..b], twin, out);
-    });
+    chunks
+        .into_par_iter()
+        .zip(ranges.par_iter())
+        .for_each(|(out, &(a, b))| {
+            order_vertex_fans(&unordered[a..b], twin, out);
+        });
     ordered
 }
 

@@ -48,7 +48,10 @@ impl Connectivity {
             }
             groups[group_of[r] as usize].push(c);
         }
-        groups.into_iter().map(|g| self.splice_cycles(&cycles, g)).collect()
+        groups
+            .into_iter()
+            .map(|g| self.splice_cycles(&cycles, g))
+            .collect()
     }
 
     /// Joins cycles that share vertices into one closed walk, inserting each cycle where it
@@ -59,7 +62,9 @@ impl Connectivity {
             let found = group.iter().enumerate().find_map(|(k, &c)| {
                 cycles[c].iter().enumerate().find_map(|(j, &h)| {
                     let v = self.origin(h);
-                    walk.iter().position(|&g| self.origin(g) == v).map(|i| (k, c, i, j))
+                    walk.iter()
+                        .position(|&g| self.origin(g) == v)
+                        .map(|i| (k, c, i, j))
                 })
             });
             let Some((k, c, i, j)) = found else { break };
@@ -146,24 +151,30 @@ impl Connectivity {
             *c = rank[*c as usize];
         }
         let face_counts = order.iter().map(|&c| counts[c as usize]).collect();
-        Components { face_component, face_counts }
+        Components {
+            face_component,
+            face_counts,
+        }
     }
 
     /// Number of vertices used by at least one usable face.
     pub fn used_vertex_count(&self) -> usize {
-        (0..self.vertex_count() as u32).filter(|&v| !self.is_unused_vertex(v)).count()
+        (0..self.vertex_count() as u32)
+            .filter(|&v| !self.is_unused_vertex(v))
+            .count()
     }
 
     /// Number of faces that do not repeat a vertex.
     pub fn usable_face_count(&self) -> usize {
-        (0..self.face_count() as u32).filter(|&f| self.edge(3 * f).is_some()).count()
+        (0..self.face_count() as u32)
+            .filter(|&f| self.edge(3 * f).is_some())
+            .count()
     }
 
     /// Euler characteristic V − E + F over used vertices and usable faces
     /// (2 for a sphere, 0 for a torus, 1 for a disk).
     pub fn euler_characteristic(&self) -> i64 {
-        self.used_vertex_count() as i64 - self.edge_count() as i64
-            + self.usable_face_count() as i64
+        self.used_vertex_count() as i64 - self.edge_count() as i64 + self.usable_face_count() as i64
     }
 }
 
@@ -175,7 +186,10 @@ struct UnionFind {
 
 impl UnionFind {
     fn new(n: usize) -> Self {
-        UnionFind { parent: (0..n as u32).collect(), size: vec![1; n] }
+        UnionFind {
+            parent: (0..n as u32).collect(),
+            size: vec![1; n],
+        }
     }
 
     fn find(&mut self, mut x: u32) -> u32 {

@@ -71,7 +71,11 @@ impl TriMesh {
                 "face {f} refers to vertex {i}, but the mesh has {n} vertices"
             )));
         }
-        Ok(TriMesh { positions, faces, connectivity: OnceLock::new() })
+        Ok(TriMesh {
+            positions,
+            faces,
+            connectivity: OnceLock::new(),
+        })
     }
 
     /// Number of vertices (including vertices no face uses).

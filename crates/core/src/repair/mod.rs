@@ -69,13 +69,17 @@ pub fn repair(mesh: &TriMesh, options: RepairOptions) -> Repaired {
         origin: (0..mesh.vertex_count() as u32).collect(),
         actions: Vec::new(),
     };
-    work.drop_faces("drop_non_finite_faces", "faces touching vertices with NaN/Inf", |w, f| {
-        f.iter().any(|&v| !w.positions[v as usize].is_finite())
-    });
+    work.drop_faces(
+        "drop_non_finite_faces",
+        "faces touching vertices with NaN/Inf",
+        |w, f| f.iter().any(|&v| !w.positions[v as usize].is_finite()),
+    );
     work.weld_duplicates();
-    work.drop_faces("drop_repeated_index_faces", "faces naming a vertex twice", |_, f| {
-        validate::has_repeated_index(*f)
-    });
+    work.drop_faces(
+        "drop_repeated_index_faces",
+        "faces naming a vertex twice",
+        |_, f| validate::has_repeated_index(*f),
+    );
     work.drop_faces("drop_zero_area_faces", "faces of zero area", |w, f| {
         validate::face_shape(f.map(|v| w.positions[v as usize])) == FaceShape::ZeroArea
     });
@@ -87,7 +91,11 @@ pub fn repair(mesh: &TriMesh, options: RepairOptions) -> Repaired {
     }
     work.drop_unused_vertices();
     let mesh = work.mesh();
-    Repaired { mesh, actions: work.actions, vertex_origin: work.origin }
+    Repaired {
+        mesh,
+        actions: work.actions,
+        vertex_origin: work.origin,
+    }
 }
 
 struct Work {
@@ -105,7 +113,11 @@ impl Work {
 
     fn record(&mut self, kind: &'static str, count: usize, description: String) {
         if count > 0 {
-            self.actions.push(Action { kind, count, description });
+            self.actions.push(Action {
+                kind,
+                count,
+                description,
+            });
         }
     }
 
@@ -132,7 +144,11 @@ impl Work {
 
     fn weld_duplicates(&mut self) {
         let first = validate::duplicate_vertices(&self.positions);
-        let welded = first.iter().enumerate().filter(|(v, &f)| f != *v as u32).count();
+        let welded = first
+            .iter()
+            .enumerate()
+            .filter(|(v, &f)| f != *v as u32)
+            .count();
         for f in &mut self.faces {
             *f = f.map(|v| first[v as usize]);
         }
@@ -145,7 +161,11 @@ impl Work {
 
     fn drop_duplicate_faces(&mut self) {
         let first = validate::duplicate_faces(&self.faces);
-        let keep: Vec<bool> = first.iter().enumerate().map(|(f, &g)| g == f as u32).collect();
+        let keep: Vec<bool> = first
+            .iter()
+            .enumerate()
+            .map(|(f, &g)| g == f as u32)
+            .collect();
         self.retain_faces(&keep, "drop_duplicate_faces", "dropped duplicate faces");
     }
 
@@ -177,9 +197,7 @@ impl Work {
         let conn = mesh.connectivity();
         let mut split = 0;
         for v in 0..mesh.vertex_count() as u32 {
-            if conn.fan_count(v) < 2
-                || conn.vertex_edges(v).any(|e| conn.edge_face_count(e) > 2)
-            {
+            if conn.fan_count(v) < 2 || conn.vertex_edges(v).any(|e| conn.edge_face_count(e) > 2) {
                 continue;
             }
             split += 1;

@@ -1,0 +1,6 @@
+//! The OBJ reader on arbitrary bytes.
+#![no_main]
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    trimetric_fuzz::parse_and_validate(data, trimetric::io::Format::Obj);
+});

@@ -1,0 +1,188 @@
+//! The command line as users and scripts see it: output contracts, exit codes, errors, and
+//! that nothing is written when something goes wrong.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn trimetric(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_trimetric"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn sample() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("data/facefuns_f26.ply")
+}
+
+fn shared(file: &str) -> Option<PathBuf> {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data")
+        .join(file);
+    p.exists().then_some(p)
+}
+
+#[test]
+fn info_json_has_the_documented_keys_and_values() {
+    let o = trimetric(&["info", sample().to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in [
+        "vertices",
+        "faces",
+        "components",
+        "boundary_loops",
+        "euler_characteristic",
+        "area",
+        "mean_edge_length",
+        "bbox",
+        "problems",
+    ] {
+        assert!(v.get(key).is_some(), "missing key {key}");
+    }
+    assert_eq!(v["vertices"], 30204);
+    assert_eq!(v["faces"], 59697);
+    assert_eq!(v["boundary_loops"], 2);
+    assert_eq!(v["euler_characteristic"], 0);
+    assert_eq!(v["bbox"]["min"].as_array().unwrap().len(), 3);
+    for p in v["problems"].as_array().unwrap() {
+        assert!(p["kind"].is_string() && p["count"].is_u64() && p["examples"].is_array());
+    }
+}
+
+#[test]
+fn bad_input_gives_one_error_line_and_a_failing_exit_code() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("broken.ply");
+    std::fs::write(&bad, b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n").unwrap();
+    let out = dir.path().join("out.ply");
+    for args in [
+        vec!["info", bad.to_str().unwrap()],
+        vec![
+            "convert",
+            bad.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ],
+        vec!["repair", bad.to_str().unwrap(), "-o", out.to_str().unwrap()],
+    ] {
+        let o = trimetric(&args);
+        assert!(!o.status.success(), "{args:?}");
+        let err = stderr(&o);
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(
+            err.starts_with("error: ") && err.contains("broken.ply"),
+            "{err}"
+        );
+        assert!(err.contains("line"), "names the line: {err}");
+        assert!(!out.exists(), "nothing written");
+    }
+    let o = trimetric(&["info", dir.path().join("missing.obj").to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("missing.obj"));
+}
+
+#[test]
+fn repair_and_convert_never_overwrite_the_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("face.ply");
+    std::fs::copy(sample(), &input).unwrap();
+    let before = std::fs::read(&input).unwrap();
+    for cmd in ["repair", "convert"] {
+        let o = trimetric(&[cmd, input.to_str().unwrap(), "-o", input.to_str().unwrap()]);
+        assert!(!o.status.success(), "{cmd}");
+        assert!(stderr(&o).contains("overwrite"), "{}", stderr(&o));
+    }
+    assert_eq!(std::fs::read(&input).unwrap(), before);
+}
+
+#[test]
+fn convert_keeps_the_mesh_across_formats() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut previous = sample();
+    for ext in ["obj", "off", "ply", "stl"] {
+        let out = dir.path().join(format!("face.{ext}"));
+        let o = trimetric(&[
+            "convert",
+            previous.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{ext}: {}", stderr(&o));
+        let info = trimetric(&["info", out.to_str().unwrap(), "--json"]);
+        let v: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+        assert_eq!(
+            (v["vertices"].as_u64(), v["faces"].as_u64()),
+            (Some(30204), Some(59697)),
+            "{ext}"
+        );
+        previous = out;
+    }
+}
+
+#[test]
+fn repair_reports_what_it_did() {
+    let Some(bunny) = shared("general/stanford-bunny.obj") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("bunny.ply");
+    let o = trimetric(&[
+        "repair",
+        bunny.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let actions = v["actions"].as_array().unwrap();
+    assert!(actions
+        .iter()
+        .any(|a| a["kind"] == "drop_unused_vertices" && a["count"] == 1113));
+    assert_eq!(v["result"]["vertices"], 35947 - 1113);
+    let o = trimetric(&["info", out.to_str().unwrap(), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["vertices"], 35947 - 1113);
+}
+
+#[test]
+fn demo_runs_on_the_bundled_sample() {
+    let o = trimetric(&["demo"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.contains("30204") && text.contains("boundary loops"),
+        "{text}"
+    );
+    let o = trimetric(&["demo", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["validation"]["faces"], 59697);
+}
+
+#[test]
+fn shape_writes_a_closed_torus() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("torus.ply");
+    let o = trimetric(&[
+        "shape",
+        "torus",
+        "--resolution",
+        "40",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let info = trimetric(&["info", out.to_str().unwrap(), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+    assert_eq!(v["euler_characteristic"], 0);
+    assert_eq!(v["faces"], 40 * 20 * 2);
+}
