@@ -11,7 +11,7 @@
 use std::io::Write;
 
 use crate::error::{Location, ParseError, Result};
-use crate::io::text::{self, Lines};
+use crate::io::text::{self, Fan, Lines};
 use crate::io::{Encoding, Parsed, ScalarProperty, VertexAttributes};
 use crate::math::Vec3;
 use crate::mesh::TriMesh;
@@ -423,14 +423,14 @@ fn index_value(x: f64, what: &dyn Fn() -> String) -> Result<i64> {
 
 fn parse_body(header: &Header, src: &mut impl Values) -> Result<Parsed> {
     let mut parsed = Parsed::default();
-    let mut polygon: Vec<u32> = Vec::new();
+    let mut strip: Vec<u32> = Vec::new();
     for element in &header.elements {
         let reserve = (element.count.min(src.max_records(element) as u64)) as usize;
         match element.name.as_str() {
             "vertex" => read_vertices(element, src, reserve, &mut parsed)?,
             "face" | "tristrips" => {
                 let strips = element.name == "tristrips";
-                read_faces(element, src, reserve, strips, &mut polygon, &mut parsed)?;
+                read_faces(element, src, reserve, strips, &mut strip, &mut parsed)?;
             }
             _ => skip_element(element, src)?,
         }
@@ -518,7 +518,7 @@ fn read_faces(
     src: &mut impl Values,
     reserve: usize,
     strips: bool,
-    polygon: &mut Vec<u32>,
+    strip: &mut Vec<u32>,
     parsed: &mut Parsed,
 ) -> Result<()> {
     let list = ["vertex_indices", "vertex_index"]
@@ -548,7 +548,8 @@ fn read_faces(
                 }
                 PropertyKind::List { count, item } if p == list => {
                     let n = list_len(src, count, &what)?;
-                    polygon.clear();
+                    strip.clear();
+                    let mut fan = Fan::default();
                     for _ in 0..n {
                         let idx = index_value(src.value(item, &what)?, &what)?;
                         let restart = strips && idx == -1;
@@ -561,12 +562,21 @@ fn read_faces(
                             ))
                             .into());
                         }
-                        polygon.push(if restart { u32::MAX } else { idx as u32 });
+                        if strips {
+                            strip.push(if restart { u32::MAX } else { idx as u32 });
+                        } else {
+                            fan.push(idx as u32, &mut parsed.faces);
+                        }
                     }
                     if strips {
-                        decode_strips(polygon, &mut parsed.faces);
-                    } else {
-                        triangulate_polygon(polygon, &what, &mut parsed.faces)?;
+                        decode_strips(strip, &mut parsed.faces);
+                    } else if fan.corners() < 3 {
+                        return Err(ParseError::whole(format!(
+                            "{}: a face needs at least 3 vertices, this one has {}",
+                            what(),
+                            fan.corners()
+                        ))
+                        .into());
                     }
                 }
                 PropertyKind::List { count, item } => {
@@ -576,24 +586,6 @@ fn read_faces(
             }
         }
     }
-    Ok(())
-}
-
-/// Fan-triangulates a polygon (a, b, c, d, ...) into (a, b, c), (a, c, d), ...
-fn triangulate_polygon(
-    polygon: &[u32],
-    what: &dyn Fn() -> String,
-    faces: &mut Vec<[u32; 3]>,
-) -> Result<()> {
-    if polygon.len() < 3 {
-        return Err(ParseError::whole(format!(
-            "{}: a face needs at least 3 vertices, this one has {}",
-            what(),
-            polygon.len()
-        ))
-        .into());
-    }
-    faces.extend(polygon[1..].windows(2).map(|w| [polygon[0], w[0], w[1]]));
     Ok(())
 }
 
