@@ -956,15 +956,3 @@ mod tests {
         assert!((mean - 0.5).abs() < 0.02);
     }
 }
-/// Plane.
-pub fn plane_grid(_nx: usize, _ny: usize, _w: f64, _h: f64) -> TriMesh {
-    todo!()
-}
-/// Cylinder.
-pub fn cylinder(_r: f64, _h: f64, _s: usize, _rows: usize) -> TriMesh {
-    todo!()
-}
-/// Torus.
-pub fn torus(_r: f64, _h: f64, _s: usize, _rows: usize) -> TriMesh {
-    todo!()
-}

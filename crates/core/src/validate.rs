@@ -39,7 +39,8 @@ pub enum ProblemKind {
     NeedleFaces,
     /// Faces with the same three vertices as an earlier face (in any order).
     DuplicateFaces,
-    /// Vertices at exactly the position of an earlier vertex.
+    /// Vertices at exactly the position of an earlier vertex and joined to it by a coincident
+    /// edge, so that welding them connects faces (triangle soups, unwelded STL).
     DuplicateVertices,
     /// Vertices no face uses.
     UnusedVertices,
@@ -207,8 +208,8 @@ pub fn validate(mesh: &TriMesh) -> Report {
     let first_face = duplicate_faces(mesh.faces());
     let dup_faces = find(faces, |&f| first_face[f as usize] != f);
     add(ProblemKind::DuplicateFaces, ElementKind::Face, dup_faces);
-    let first_vertex = duplicate_vertices(mesh.positions());
-    let dup_vertices = find(vertices.clone(), |&v| first_vertex[v as usize] != v);
+    let weld = weld_targets(mesh.positions(), mesh.faces());
+    let dup_vertices = find(vertices.clone(), |&v| weld[v as usize] != v);
     add(
         ProblemKind::DuplicateVertices,
         ElementKind::Vertex,
@@ -330,7 +331,7 @@ fn problem(
         DuplicateFaces => (Severity::Warning, "faces repeating an earlier face".into()),
         DuplicateVertices => (
             Severity::Warning,
-            "vertices at the position of an earlier vertex".into(),
+            "vertices that should be welded to an earlier vertex at the same position".into(),
         ),
         UnusedVertices => (Severity::Warning, "vertices that no face uses".into()),
         NonManifoldEdges => (
@@ -423,9 +424,60 @@ pub(crate) fn duplicate_faces(faces: &[[u32; 3]]) -> Vec<u32> {
         .collect()
 }
 
+/// For each vertex, the vertex it should be welded into (itself if none): the lowest-numbered
+/// vertex at exactly the same position that it is joined to by a coincident edge (two faces
+/// with edges between the same two positions). Coincident vertices whose faces share no such
+/// edge stay apart: welding them would only pinch separate fans into a bow-tie, which is
+/// exactly what [`repair`](crate::repair::repair) splits. `-0.0` equals `0.0`; non-finite
+/// positions are never duplicates.
+pub(crate) fn weld_targets(positions: &[Vec3], faces: &[[u32; 3]]) -> Vec<u32> {
+    let group = same_position_groups(positions);
+    let mut members = vec![0u32; positions.len()];
+    for &g in &group {
+        members[g as usize] += 1;
+    }
+    let shared = |v: u32| members[group[v as usize] as usize] > 1;
+    let mut parent: Vec<u32> = (0..positions.len() as u32).collect();
+    let mut first_edge: HashMap<(u32, u32), (u32, u32)> = HashMap::new();
+    for f in faces.iter().filter(|f| !has_repeated_index(**f)) {
+        for i in 0..3 {
+            let (a, b) = (f[i], f[(i + 1) % 3]);
+            let (ga, gb) = (group[a as usize], group[b as usize]);
+            if !shared(a) && !shared(b) {
+                continue;
+            }
+            let (key, ends) = if ga < gb {
+                ((ga, gb), (a, b))
+            } else {
+                ((gb, ga), (b, a))
+            };
+            let seen = *first_edge.entry(key).or_insert(ends);
+            union_min(&mut parent, seen.0, ends.0);
+            union_min(&mut parent, seen.1, ends.1);
+        }
+    }
+    (0..positions.len() as u32)
+        .map(|v| find_root(&mut parent, v))
+        .collect()
+}
+
+fn find_root(parent: &mut [u32], mut v: u32) -> u32 {
+    while parent[v as usize] != v {
+        parent[v as usize] = parent[parent[v as usize] as usize];
+        v = parent[v as usize];
+    }
+    v
+}
+
+/// Joins two sets, keeping the lower vertex as the root.
+fn union_min(parent: &mut [u32], a: u32, b: u32) {
+    let (ra, rb) = (find_root(parent, a), find_root(parent, b));
+    parent[ra.max(rb) as usize] = ra.min(rb);
+}
+
 /// For each vertex, the first vertex at exactly the same position (itself if none came
-/// earlier). `-0.0` equals `0.0`; non-finite positions are never duplicates.
-pub(crate) fn duplicate_vertices(positions: &[Vec3]) -> Vec<u32> {
+/// earlier).
+fn same_position_groups(positions: &[Vec3]) -> Vec<u32> {
     let mut first: HashMap<[u64; 3], u32> = HashMap::with_capacity(positions.len());
     positions
         .iter()

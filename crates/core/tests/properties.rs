@@ -48,11 +48,13 @@ proptest! {
             }
         }
         prop_assert_eq!(pairs.len(), c.edge_count());
-        // Loops cover each boundary edge once and chain tip to tail.
+        // Loops cover each boundary edge once; on oriented manifold meshes they are closed
+        // walks.
         let loops = c.boundary_loops();
         let boundary = (0..c.edge_count() as u32).filter(|&e| c.is_boundary_edge(e)).count();
         prop_assert_eq!(loops.iter().map(Vec::len).sum::<usize>(), boundary);
-        for l in &loops {
+        let oriented = (0..c.edge_count() as u32).all(|e| c.is_consistently_oriented_edge(e));
+        for l in loops.iter().filter(|_| oriented) {
             for i in 0..l.len() {
                 prop_assert_eq!(c.target(l[i]), c.origin(l[(i + 1) % l.len()]));
             }

@@ -176,57 +176,109 @@ fn binary_ply_and_ascii_obj_of_the_same_face_agree() {
     assert!(worst < 1e-4, "largest difference {worst} mm");
 }
 
+/// What each malformed file must give: an error whose text contains all the fragments, or a
+/// load that reports the problem (`None` = a correct, clean load).
+enum Expect {
+    Error(&'static [&'static str]),
+    Load(Option<ProblemKind>),
+}
+
+const BAD: &[(&str, Expect)] = &[
+    (
+        "assimp_OutOfMemory.off",
+        Expect::Error(&["line 16", "353535235358 vertices"]),
+    ),
+    (
+        "assimp_crash-heap-overflow.ply",
+        Expect::Error(&["line 7", "property type"]),
+    ),
+    ("assimp_empty.obj", Expect::Load(Some(ProblemKind::NoFaces))),
+    ("assimp_empty.off", Expect::Error(&["empty"])),
+    ("assimp_empty.ply", Expect::Error(&["not a PLY file"])),
+    (
+        "assimp_malformed.obj",
+        Expect::Error(&["line 23", "vertex index 12", "out of range"]),
+    ),
+    (
+        "assimp_malformed2.obj",
+        Expect::Error(&["line 23", "at least 3"]),
+    ),
+    (
+        "meshlab_many_small_holes.ply",
+        Expect::Load(Some(ProblemKind::NonManifoldVertices)),
+    ),
+    (
+        "meshlab_non_manif_hole.ply",
+        Expect::Load(Some(ProblemKind::NonManifoldVertices)),
+    ),
+    (
+        "tinyobj_invalid-face-definition.obj",
+        Expect::Error(&["line 15", "at least 3"]),
+    ),
+    (
+        "tinyobj_invalid-relative-texture-index.obj",
+        Expect::Error(&["line 2", "out of range"]),
+    ),
+    (
+        "tinyobj_issue-140-zero-face-idx.obj",
+        Expect::Error(&["line 16", "start at 1"]),
+    ),
+    ("tinyobj_issue-161-inconsistent-f.obj", Expect::Load(None)),
+    (
+        "tinyobj_test-nan.obj",
+        Expect::Load(Some(ProblemKind::NonFiniteCoordinates)),
+    ),
+    (
+        "trimesh_empty.ply",
+        Expect::Load(Some(ProblemKind::NoFaces)),
+    ),
+    (
+        "trimesh_ply_empty_header.ply",
+        Expect::Load(Some(ProblemKind::NoFaces)),
+    ),
+];
+
 #[test]
 fn malformed_files_give_a_clear_error_or_a_load_with_problems() {
     let Some(dir) = shared_data() else { return };
-    let mut seen = 0;
-    for entry in std::fs::read_dir(dir.join("bad")).unwrap() {
-        let path = entry.unwrap().path();
-        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+    let mut names: Vec<String> = std::fs::read_dir(dir.join("bad"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    let mut listed: Vec<&str> = BAD.iter().map(|(n, _)| *n).collect();
+    listed.sort();
+    assert_eq!(names, listed, "every file in bad/ has an expectation");
+    for (name, expect) in BAD {
+        let path = dir.join("bad").join(name);
         let started = Instant::now();
-        match io::read(&path) {
-            Ok(mesh) => {
-                let r = validate(&mesh);
-                let broken = r.faces == 0
-                    || r.problems
-                        .iter()
-                        .any(|p| p.kind != ProblemKind::BoundaryLoops);
-                assert!(broken, "{name} loaded as a clean mesh");
-            }
-            Err(Error::Parse(e)) => {
-                let msg = e.to_string();
-                assert!(
-                    msg.contains(&name),
-                    "{name}: error does not name the file: {msg}"
-                );
-                assert!(msg.len() > name.len() + 10, "{name}: vague error: {msg}");
-            }
-            Err(e) => panic!("{name}: unexpected error kind {e}"),
-        }
+        let result = io::read(&path);
         assert!(
             started.elapsed().as_secs_f64() < 2.0,
             "{name} took too long"
         );
-        seen += 1;
+        match (result, expect) {
+            (Err(Error::Parse(e)), Expect::Error(fragments)) => {
+                let msg = e.to_string();
+                assert!(
+                    msg.starts_with(&path.display().to_string()),
+                    "{name}: {msg}"
+                );
+                for f in *fragments {
+                    assert!(msg.contains(f), "{name}: '{f}' missing from: {msg}");
+                }
+            }
+            (Ok(mesh), Expect::Load(kind)) => {
+                let r = validate(&mesh);
+                match kind {
+                    Some(k) => assert!(r.problem(*k).is_some(), "{name}: {:?}", r.problems),
+                    None => assert!(r.is_clean() && r.closed, "{name}: {:?}", r.problems),
+                }
+            }
+            (Ok(_), Expect::Error(_)) => panic!("{name} loaded but should fail"),
+            (Err(e), _) => panic!("{name}: unexpected error {e}"),
+        }
     }
-    assert!(seen >= 17);
-}
-
-#[test]
-fn specific_malformed_files_fail_for_the_right_reason() {
-    let Some(dir) = shared_data() else { return };
-    let msg = |f: &str| {
-        io::read(dir.join("bad").join(f))
-            .map(|_| ())
-            .unwrap_err()
-            .to_string()
-    };
-    let oom = msg("assimp_OutOfMemory.off");
-    assert!(oom.contains("353535235358"), "{oom}");
-    let heap = msg("assimp_crash-heap-overflow.ply");
-    assert!(heap.contains("line 7"), "{heap}");
-    let malformed = msg("assimp_malformed.obj");
-    assert!(malformed.contains("line"), "{malformed}");
 }
 
 #[test]

@@ -23,18 +23,22 @@ impl Connectivity {
     /// walk of boundary half-edges (the face is on the left). Where loops touch at a
     /// non-manifold (bow-tie) vertex they form one curve, and its walk passes through that
     /// vertex more than once; after [`repair`](crate::repair::repair) splits the vertex they
-    /// become separate loops.
+    /// become separate loops. The count equals the number of connected components of the
+    /// boundary edges. On a mesh with inconsistently oriented or non-manifold edges a loop may
+    /// be an open chain rather than a closed walk.
     pub fn boundary_loops(&self) -> Vec<Vec<u32>> {
         let cycles = self.boundary_cycles();
         let mut sets = UnionFind::new(cycles.len());
         let mut owner = vec![INVALID; self.vertex_count()];
         for (c, cycle) in cycles.iter().enumerate() {
             for &h in cycle {
-                let v = &mut owner[self.origin(h) as usize];
-                if *v == INVALID {
-                    *v = c as u32;
-                } else {
-                    sets.union(*v, c as u32);
+                for end in [self.origin(h), self.target(h)] {
+                    let v = &mut owner[end as usize];
+                    if *v == INVALID {
+                        *v = c as u32;
+                    } else {
+                        sets.union(*v, c as u32);
+                    }
                 }
             }
         }
@@ -67,7 +71,8 @@ impl Connectivity {
                         .map(|i| (k, c, i, j))
                 })
             });
-            let Some((k, c, i, j)) = found else { break };
+            // Open chains (inconsistent orientation) may meet only at an end: append them.
+            let (k, c, i, j) = found.unwrap_or((0, group[0], walk.len(), 0));
             let other = &cycles[c];
             let rotated = other[j..].iter().chain(&other[..j]).copied();
             walk.splice(i..i, rotated);

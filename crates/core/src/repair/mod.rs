@@ -1,7 +1,7 @@
 //! Fixing what can be fixed safely, and saying what was done.
 //!
 //! [`repair`] applies, in this order: drop faces that touch non-finite vertices; weld vertices
-//! at exactly equal positions; drop faces that repeat a vertex; drop zero-area faces; drop
+//! at exactly equal positions that coincident edges join; drop faces that repeat a vertex; drop zero-area faces; drop
 //! duplicate faces; orient every orientable component consistently (closed components
 //! outwards); split non-manifold (bow-tie) vertices into one vertex per fan; optionally keep
 //! only the largest component; drop unused vertices. Non-manifold edges and non-orientable
@@ -143,7 +143,7 @@ impl Work {
     }
 
     fn weld_duplicates(&mut self) {
-        let first = validate::duplicate_vertices(&self.positions);
+        let first = validate::weld_targets(&self.positions, &self.faces);
         let welded = first
             .iter()
             .enumerate()
@@ -155,7 +155,7 @@ impl Work {
         self.record(
             "weld_duplicate_vertices",
             welded,
-            format!("welded {welded} vertices into earlier vertices at the same position"),
+            format!("welded {welded} vertices into earlier vertices at the same position (joined by coincident edges)"),
         );
     }
 
