@@ -269,7 +269,7 @@ pub fn validate(mesh: &TriMesh) -> Report {
             (small, components.count()),
         );
     }
-    problems.sort_by(|a, b| b.severity.cmp(&a.severity));
+    problems.sort_by_key(|p| std::cmp::Reverse(p.severity));
 
     let manifold = non_manifold_count == 0
         && orient.non_orientable_components == 0

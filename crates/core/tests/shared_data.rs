@@ -10,7 +10,9 @@ use trimetric::{io, Error};
 use crate::common::shared_data;
 
 /// file, V, F, components, boundary loops, boundary edges, bow-tie vertices, unused, χ.
-const TABLE: &[(&str, usize, usize, usize, usize, usize, usize, usize, i64)] = &[
+type Row = (&'static str, usize, usize, usize, usize, usize, usize, usize, i64);
+
+const TABLE: &[Row] = &[
     ("general/sphere.obj", 642, 1280, 1, 0, 0, 0, 0, 2),
     ("general/torus.obj", 2304, 4608, 1, 0, 0, 0, 0, 0),
     ("general/bunny-manifold.obj", 3301, 6598, 1, 0, 0, 0, 0, 2),
