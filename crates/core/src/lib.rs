@@ -30,6 +30,7 @@
 //! ```
 
 pub mod error;
+pub mod geodesic;
 pub mod geometry;
 pub mod io;
 pub mod math;

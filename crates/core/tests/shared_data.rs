@@ -10,7 +10,17 @@ use trimetric::{io, Error};
 use crate::common::shared_data;
 
 /// file, V, F, components, boundary loops, boundary edges, bow-tie vertices, unused, χ.
-type Row = (&'static str, usize, usize, usize, usize, usize, usize, usize, i64);
+type Row = (
+    &'static str,
+    usize,
+    usize,
+    usize,
+    usize,
+    usize,
+    usize,
+    usize,
+    i64,
+);
 
 const TABLE: &[Row] = &[
     ("general/sphere.obj", 642, 1280, 1, 0, 0, 0, 0, 2),
