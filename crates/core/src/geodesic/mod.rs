@@ -12,6 +12,10 @@
 //! Vertices that no path reaches (other components) have no distance: [`DistanceField::get`]
 //! returns `None` for them, never a huge number.
 
+pub mod directions;
+pub mod edge;
+pub mod trace;
+
 use crate::mesh::TriMesh;
 use crate::surface_point::SurfacePoint;
 

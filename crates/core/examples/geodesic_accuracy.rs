@@ -1,0 +1,89 @@
+//! Prints the error of each geodesic method against analytic distances on test surfaces.
+//!
+//! Run: `cargo run --release -p trimetric --example geodesic_accuracy`
+
+use std::time::Instant;
+
+use trimetric::geodesic::directions::{DirectionOptions, DirectionSolver};
+use trimetric::geodesic::edge::{self, EdgeGraph};
+use trimetric::geodesic::DistanceField;
+use trimetric::{shapes, SurfacePoint, TriMesh};
+
+/// Mean and max relative error over vertices farther than `min_distance` from the source.
+fn errors(field: &DistanceField, truth: &[f64], min_distance: f64) -> (f64, f64) {
+    let mut sum = 0.0;
+    let mut max: f64 = 0.0;
+    let mut n = 0;
+    for (v, &t) in truth.iter().enumerate() {
+        if t < min_distance {
+            continue;
+        }
+        let Some(d) = field.get(v as u32) else {
+            continue;
+        };
+        let e = (d - t).abs() / t;
+        sum += e;
+        max = max.max(e);
+        n += 1;
+    }
+    (sum / n as f64, max)
+}
+
+fn report(name: &str, mesh: &TriMesh, truth: &[f64]) {
+    let h = mesh.mean_edge_length();
+    let src = [SurfacePoint::Vertex(0)];
+    let t = Instant::now();
+    let graph = EdgeGraph::new(mesh);
+    let d = edge::dijkstra(mesh, &graph, &src);
+    let te = t.elapsed().as_secs_f64();
+    let (m, x) = errors(&d, truth, 3.0 * h);
+    println!(
+        "{name:<28} {:>7} v  edge        mean {:.4}% max {:.4}%  {te:.3}s",
+        mesh.vertex_count(),
+        100.0 * m,
+        100.0 * x
+    );
+    for rings in 1..=3u8 {
+        let t = Instant::now();
+        let solver = DirectionSolver::new(
+            mesh,
+            DirectionOptions {
+                rings,
+                directions_per_edge: None,
+            },
+        );
+        let tb = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let d = solver.distances(&src);
+        let ts = t.elapsed().as_secs_f64();
+        let (m, x) = errors(&d, truth, 3.0 * h);
+        println!("{name:<28} {:>7} v  directions k={rings} mean {:.4}% max {:.4}%  build {tb:.3}s solve {ts:.3}s residual {:.1e}", mesh.vertex_count(), 100.0 * m, 100.0 * x, solver.fixed_point_residual(&d));
+    }
+}
+
+fn main() {
+    for s in [5, 6] {
+        let mesh = shapes::icosphere(1.0, s);
+        let p0 = mesh.position(0);
+        let truth: Vec<f64> = mesh
+            .positions()
+            .iter()
+            .map(|p| p.dot(p0).clamp(-1.0, 1.0).acos())
+            .collect();
+        report(&format!("icosphere {s}"), &mesh, &truth);
+        let mesh = shapes::jittered_sphere(1.0, s, 0.3, 1);
+        let p0 = mesh.position(0);
+        let truth: Vec<f64> = mesh
+            .positions()
+            .iter()
+            .map(|p| p.dot(p0).clamp(-1.0, 1.0).acos())
+            .collect();
+        report(&format!("jittered sphere {s}"), &mesh, &truth);
+    }
+    for n in [100, 200] {
+        let mesh = shapes::perturbed_plane_grid(n, n, 1.0, 1.0, 0.3, 3);
+        let p0 = mesh.position(0);
+        let truth: Vec<f64> = mesh.positions().iter().map(|p| p.distance(p0)).collect();
+        report(&format!("perturbed plane {n}"), &mesh, &truth);
+    }
+}
