@@ -29,6 +29,8 @@ pub enum Command {
     Demo(DemoArgs),
     /// Write an analytic test surface (sphere, plane, cylinder, torus, ...).
     Shape(ShapeArgs),
+    /// Geodesic distances from sources, and shortest paths to targets.
+    Geodesic(GeodesicArgs),
 }
 
 #[derive(Debug, Args)]
@@ -98,4 +100,49 @@ pub enum ShapeKind {
     Plane,
     Cylinder,
     Torus,
+}
+
+#[derive(Debug, Args)]
+pub struct GeodesicArgs {
+    /// Mesh file.
+    pub mesh: PathBuf,
+    /// Source point: a vertex (`v123` or `123`) or coordinates `x,y,z` (snapped to the
+    /// surface). Repeat for several sources: distances are to the nearest.
+    #[arg(long = "from", required = true, allow_hyphen_values = true)]
+    pub from: Vec<String>,
+    /// Target point (same forms); repeat for several. Without targets the whole field is
+    /// computed.
+    #[arg(long = "to", allow_hyphen_values = true)]
+    pub to: Vec<String>,
+    /// Method.
+    #[arg(long, value_enum, default_value_t = GeodesicMethod::Directions)]
+    pub method: GeodesicMethod,
+    /// Directions method: order of the ring cluster (1..3).
+    #[arg(long, default_value_t = 2)]
+    pub rings: u8,
+    /// Directions method: directions per cluster edge (default: the continuous limit).
+    #[arg(long)]
+    pub directions: Option<u32>,
+    /// Refine method: Steiner points per edge.
+    #[arg(long, default_value_t = 3)]
+    pub steiner: u32,
+    /// Write the distance field: .ply (vertex property `distance`) or .csv (`vertex,distance`).
+    #[arg(long)]
+    pub field_out: Option<PathBuf>,
+    /// Write the path(s): .json (`{"points", "length"}`), .obj (polyline) or .csv.
+    #[arg(long)]
+    pub path_out: Option<PathBuf>,
+    /// Print a JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum GeodesicMethod {
+    /// Shortest paths along edges (Dijkstra).
+    Edge,
+    /// The paper's large sets of admissible directions.
+    Directions,
+    /// Shortest paths through Steiner points on the edges (the paper's refinement baseline).
+    Refine,
 }

@@ -2,6 +2,7 @@
 
 mod convert;
 mod demo;
+mod geodesic;
 mod info;
 mod repair;
 mod shape;
@@ -24,6 +25,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Convert(a) => convert::run(a, steps),
         Command::Demo(a) => demo::run(a, steps),
         Command::Shape(a) => shape::run(a, steps),
+        Command::Geodesic(a) => geodesic::run(a, steps),
     }
 }
 

@@ -136,7 +136,7 @@ pub(crate) fn edge_minimum(
     }
     let q = s - a;
     let xs = q.dot(e) / len;
-    let h = (q.norm_squared() - xs * xs).max(0.0).sqrt();
+    let h = q.cross(e).norm() / len;
     let slope = (db - da) / len;
     let x = if slope.abs() < 1.0 {
         (xs - slope * h / (1.0 - slope * slope).sqrt()).clamp(0.0, len)

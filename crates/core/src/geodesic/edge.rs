@@ -168,14 +168,7 @@ pub fn shortest_path(mesh: &TriMesh, graph: &EdgeGraph, from: u32, to: u32) -> O
     if !distance.is_finite() {
         return None;
     }
-    let mut vertices = vec![to];
-    while let Some(&p) = pred.get(*vertices.last().unwrap() as usize) {
-        if p == u32::MAX {
-            break;
-        }
-        vertices.push(p);
-    }
-    vertices.reverse();
+    let vertices = unwind(&pred, to);
     let touched = dist.iter().filter(|d| d.is_finite()).count();
     Some(EdgePath {
         distance,
@@ -184,15 +177,55 @@ pub fn shortest_path(mesh: &TriMesh, graph: &EdgeGraph, from: u32, to: u32) -> O
     })
 }
 
-/// Label-setting search: Dijkstra when `heuristic` is 0, A* otherwise; stops early once
-/// `goal` is settled. Returns distances and predecessors (`u32::MAX` for none).
+/// Distances along edges with each vertex's predecessor on its shortest path (`u32::MAX` at
+/// seeds and unreachable vertices); stops once every vertex in `stop_after` is settled.
+pub fn dijkstra_tree(
+    mesh: &TriMesh,
+    graph: &EdgeGraph,
+    sources: &[SurfacePoint],
+    stop_after: &[u32],
+) -> (DistanceField, Vec<u32>) {
+    let seeds = seed_vertices(mesh, sources);
+    let mut goals = stop_after.to_vec();
+    goals.sort_unstable();
+    goals.dedup();
+    let (dist, pred) = search_until(graph, &seeds, |_| 0.0, &goals);
+    (DistanceField::new(dist), pred)
+}
+
+/// The vertices from a seed to `v` along predecessors.
+pub fn unwind(pred: &[u32], v: u32) -> Vec<u32> {
+    let mut path = vec![v];
+    while let Some(&p) = pred.get(*path.last().unwrap() as usize) {
+        if p == u32::MAX || path.len() > pred.len() {
+            break;
+        }
+        path.push(p);
+    }
+    path.reverse();
+    path
+}
+
 fn search(
     graph: &EdgeGraph,
     seeds: &[(u32, f64)],
     heuristic: impl Fn(u32) -> f64,
     goal: Option<u32>,
 ) -> (Vec<f64>, Vec<u32>) {
+    search_until(graph, seeds, heuristic, goal.as_slice())
+}
+
+/// Label-setting search: Dijkstra when `heuristic` is 0, A* otherwise; stops early once all
+/// `goals` are settled (never when empty). Returns distances and predecessors (`u32::MAX` for
+/// none).
+fn search_until(
+    graph: &EdgeGraph,
+    seeds: &[(u32, f64)],
+    heuristic: impl Fn(u32) -> f64,
+    goals: &[u32],
+) -> (Vec<f64>, Vec<u32>) {
     let n = graph.vertex_count();
+    let mut open_goals = goals.len();
     let mut dist = vec![f64::INFINITY; n];
     let mut pred = vec![u32::MAX; n];
     let mut heap = BinaryHeap::new();
@@ -210,8 +243,11 @@ fn search(
         if std::mem::replace(&mut settled[u as usize], true) {
             continue;
         }
-        if Some(u) == goal {
-            break;
+        if goals.contains(&u) {
+            open_goals -= 1;
+            if open_goals == 0 {
+                break;
+            }
         }
         let du = dist[u as usize];
         for (w, l) in graph.edges(u) {

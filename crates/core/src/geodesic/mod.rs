@@ -14,7 +14,11 @@
 
 pub mod directions;
 pub mod edge;
+pub mod refine;
+mod solve;
 pub mod trace;
+
+pub use solve::{solve, Geodesics, Method};
 
 use crate::mesh::TriMesh;
 use crate::surface_point::SurfacePoint;

@@ -1,0 +1,311 @@
+//! `trimetric geodesic`: distances from sources and shortest paths to targets.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use serde::Serialize;
+use serde_json::json;
+use trimetric::geodesic::directions::DirectionOptions;
+use trimetric::geodesic::{self, Geodesics, Method, SurfacePath};
+use trimetric::io::{self, ScalarProperty, VertexAttributes};
+use trimetric::spatial::SurfaceIndex;
+use trimetric::{SurfacePoint, TriMesh, Vec3};
+
+use crate::cli::{GeodesicArgs, GeodesicMethod};
+use crate::output;
+use crate::progress::Steps;
+
+/// A point as the user gave it and where it landed on the surface.
+#[derive(Serialize)]
+struct PointJson {
+    input: String,
+    position: Vec3,
+    surface_point: SurfacePoint,
+}
+
+#[derive(Serialize)]
+struct TargetJson {
+    target: PointJson,
+    distance: Option<f64>,
+    path_length: Option<f64>,
+    path_points: usize,
+}
+
+pub fn run(args: GeodesicArgs, mut steps: Steps) -> Result<()> {
+    let outputs: Vec<&Path> = [&args.field_out, &args.path_out]
+        .into_iter()
+        .flatten()
+        .map(|p| p.as_path())
+        .collect();
+    for out in &outputs {
+        io::atomic::refuse_overwrite(out, &[&args.mesh])?;
+    }
+    let (mesh, _, _) = super::read(&args.mesh, &mut steps)?;
+    let mut index = None;
+    let mut resolve = |s: &str| parse_point(&mesh, &mut index, s);
+    let sources: Vec<SurfacePoint> = args
+        .from
+        .iter()
+        .map(|s| resolve(s))
+        .collect::<Result<_>>()?;
+    let targets: Vec<SurfacePoint> = args.to.iter().map(|s| resolve(s)).collect::<Result<_>>()?;
+    let method = method(&args);
+    let started = Instant::now();
+    let (result, _) = steps.run("computing geodesics", || {
+        geodesic::solve(&mesh, &method, &sources, &targets)
+    });
+    let g = result?;
+    let seconds = started.elapsed().as_secs_f64();
+    if let Some(path) = &args.field_out {
+        write_field(path, &mesh, &g, &mut steps)?;
+    }
+    if let Some(path) = &args.path_out {
+        write_paths(path, &mesh, &g.paths, &args.to)?;
+    }
+    drop(steps);
+    let point_json = |input: &str, p: SurfacePoint| PointJson {
+        input: input.to_string(),
+        position: p.position(&mesh),
+        surface_point: p,
+    };
+    let target_json: Vec<TargetJson> = args
+        .to
+        .iter()
+        .zip(&targets)
+        .zip(g.paths.iter().zip(&g.target_distances))
+        .map(|((input, &t), (path, &distance))| TargetJson {
+            target: point_json(input, t),
+            distance,
+            path_length: path.as_ref().map(|p| p.length(&mesh)),
+            path_points: path.as_ref().map_or(0, |p| p.points.len()),
+        })
+        .collect();
+    let unreachable = g.unreachable_vertices;
+    if args.json {
+        let sources_json: Vec<PointJson> = args
+            .from
+            .iter()
+            .zip(&sources)
+            .map(|(i, &s)| point_json(i, s))
+            .collect();
+        return output::print_json(&json!({
+            "method": method.name(),
+            "source": args.from.join(" "),
+            "sources": sources_json,
+            "targets": target_json,
+            "unreachable_vertices": unreachable,
+            "touched_fraction": g.touched_fraction,
+            "seconds": seconds,
+        }));
+    }
+    let mut s = String::new();
+    writeln!(
+        s,
+        "method {}  sources {}  ({seconds:.3} s)",
+        method.name(),
+        args.from.join(" ")
+    )?;
+    for t in &target_json {
+        let fmt = |x: Option<f64>| x.map_or("unreachable".to_string(), |v| format!("{v:.6}"));
+        writeln!(
+            s,
+            "  to {:<20} distance {}  path length {}  ({} points)",
+            t.target.input,
+            fmt(t.distance),
+            fmt(t.path_length),
+            t.path_points
+        )?;
+    }
+    if targets.is_empty() {
+        let reached: Vec<f64> = g
+            .field
+            .as_slice()
+            .iter()
+            .copied()
+            .filter(|d| d.is_finite())
+            .collect();
+        let max = reached.iter().copied().fold(0.0, f64::max);
+        writeln!(
+            s,
+            "  field: {} vertices reached, farthest at {max:.6}",
+            reached.len()
+        )?;
+    }
+    writeln!(s, "  unreachable vertices {unreachable}")?;
+    output::print(&s)
+}
+
+fn method(args: &GeodesicArgs) -> Method {
+    match args.method {
+        GeodesicMethod::Edge => Method::Edge,
+        GeodesicMethod::Directions => Method::Directions(DirectionOptions {
+            rings: args.rings,
+            directions_per_edge: args.directions,
+        }),
+        GeodesicMethod::Refine => Method::Refine {
+            steiner: args.steiner,
+        },
+    }
+}
+
+/// `v123`, `123` (a vertex) or `x,y,z` (snapped to the closest surface point).
+fn parse_point(
+    mesh: &TriMesh,
+    index: &mut Option<SurfaceIndex>,
+    text: &str,
+) -> Result<SurfacePoint> {
+    let t = text.trim();
+    let digits = t.strip_prefix('v').unwrap_or(t);
+    if let Ok(v) = digits.parse::<u32>() {
+        if v as usize >= mesh.vertex_count() {
+            bail!(
+                "point '{text}': vertex {v} does not exist (the mesh has {} vertices)",
+                mesh.vertex_count()
+            );
+        }
+        return Ok(SurfacePoint::Vertex(v));
+    }
+    let coords: Vec<f64> = t
+        .split(',')
+        .map(|c| c.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .ok()
+        .filter(|c: &Vec<f64>| c.len() == 3 && c.iter().all(|x| x.is_finite()))
+        .with_context(|| {
+            format!("point '{text}': expected a vertex (v123 or 123) or coordinates x,y,z")
+        })?;
+    let index = index.get_or_insert_with(|| SurfaceIndex::new(mesh));
+    let hit = index
+        .closest_point(mesh, Vec3::new(coords[0], coords[1], coords[2]))
+        .with_context(|| format!("point '{text}': the mesh has no faces to snap to"))?;
+    Ok(hit.surface_point(mesh, 1e-9))
+}
+
+fn write_field(path: &Path, mesh: &TriMesh, g: &Geodesics, steps: &mut Steps) -> Result<()> {
+    let distance = ScalarProperty {
+        name: "distance".into(),
+        values: g.field.to_nan_for_unreachable(),
+    };
+    match io::Format::from_path(path) {
+        Some(io::Format::Ply) => {
+            let attributes = VertexAttributes {
+                colors: Some(colormap(&distance.values)),
+                scalars: vec![distance],
+            };
+            steps
+                .run("writing the field", || {
+                    io::write(path, mesh, &attributes, io::Encoding::Binary)
+                })
+                .0?;
+        }
+        _ if path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("csv")) =>
+        {
+            io::csv::write(path, &[distance])?
+        }
+        _ => bail!("{}: the field is written as .ply or .csv", path.display()),
+    }
+    Ok(())
+}
+
+/// Blue (near) to red (far) colours for viewers; unreachable vertices grey.
+fn colormap(values: &[f64]) -> Vec<[u8; 3]> {
+    let max = values
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
+    values
+        .iter()
+        .map(|&v| {
+            if !v.is_finite() {
+                return [128, 128, 128];
+            }
+            let t = (v / max).clamp(0.0, 1.0);
+            [
+                (255.0 * t) as u8,
+                (255.0 * (1.0 - (2.0 * t - 1.0).abs())) as u8,
+                (255.0 * (1.0 - t)) as u8,
+            ]
+        })
+        .collect()
+}
+
+fn write_paths(
+    path: &Path,
+    mesh: &TriMesh,
+    paths: &[Option<SurfacePath>],
+    names: &[String],
+) -> Result<()> {
+    if paths.is_empty() {
+        bail!("--path-out needs at least one --to target");
+    }
+    let polylines: Vec<(Vec<Vec3>, f64)> = paths
+        .iter()
+        .map(|p| {
+            p.as_ref().map_or((Vec::new(), f64::NAN), |p| {
+                (p.positions(mesh), p.length(mesh))
+            })
+        })
+        .collect();
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    let text = match ext.as_str() {
+        "json" => {
+            let one = |(points, length): &(Vec<Vec3>, f64)| json!({ "points": points, "length": length.is_finite().then_some(*length) });
+            let value = if polylines.len() == 1 {
+                one(&polylines[0])
+            } else {
+                let paths: Vec<_> = names
+                    .iter()
+                    .zip(&polylines)
+                    .map(|(n, p)| {
+                        let mut o = one(p);
+                        o["target"] = json!(n);
+                        o
+                    })
+                    .collect();
+                json!({ "paths": paths })
+            };
+            serde_json::to_string_pretty(&value)? + "\n"
+        }
+        "obj" => {
+            let mut s = String::from("# geodesic paths written by trimetric\n");
+            let mut base = 1;
+            for (points, _) in &polylines {
+                for p in points {
+                    writeln!(s, "v {} {} {}", p.x, p.y, p.z)?;
+                }
+                if points.len() > 1 {
+                    let ids: Vec<String> =
+                        (base..base + points.len()).map(|i| i.to_string()).collect();
+                    writeln!(s, "l {}", ids.join(" "))?;
+                }
+                base += points.len();
+            }
+            s
+        }
+        "csv" => {
+            let mut s = String::from("path,index,x,y,z\n");
+            for (k, (points, _)) in polylines.iter().enumerate() {
+                for (i, p) in points.iter().enumerate() {
+                    writeln!(s, "{k},{i},{},{},{}", p.x, p.y, p.z)?;
+                }
+            }
+            s
+        }
+        _ => bail!(
+            "{}: paths are written as .json, .obj or .csv",
+            path.display()
+        ),
+    };
+    io::atomic::write(path, text.as_bytes())?;
+    Ok(())
+}

@@ -1,0 +1,307 @@
+//! One entry point for every method: sources, optional targets, a [`Method`].
+
+use crate::error::Result;
+use crate::geodesic::directions::{DirectionOptions, DirectionSolver};
+use crate::geodesic::edge::{self, EdgeGraph};
+use crate::geodesic::refine::SteinerGraph;
+use crate::geodesic::{DistanceField, SurfacePath};
+use crate::mesh::TriMesh;
+use crate::surface_point::SurfacePoint;
+
+/// A geodesic method and its options.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Method {
+    /// Shortest paths along edges (Dijkstra; the paper's §2.1).
+    Edge,
+    /// The paper's large sets of admissible directions (§2.2).
+    Directions(DirectionOptions),
+    /// The paper's global refinement baseline: shortest paths through `steiner` extra
+    /// points per edge, joined across every face ([`crate::geodesic::refine`]).
+    Refine {
+        /// Steiner points per edge (≥ 1).
+        steiner: u32,
+    },
+}
+
+impl Method {
+    /// A short name for reports (`edge`, `directions`, `refine`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Method::Edge => "edge",
+            Method::Directions(_) => "directions",
+            Method::Refine { .. } => "refine",
+        }
+    }
+}
+
+/// Distances, and paths to the targets.
+#[derive(Clone, Debug)]
+pub struct Geodesics {
+    /// Distance at every vertex (restricted computations leave far vertices unreachable).
+    pub field: DistanceField,
+    /// The path to each target (from the target to the nearest source), `None` if
+    /// unreachable.
+    pub paths: Vec<Option<SurfacePath>>,
+    /// The distance at each target, `None` if unreachable.
+    pub target_distances: Vec<Option<f64>>,
+    /// Fraction of the vertices the computation touched (1 for a full field on one
+    /// component).
+    pub touched_fraction: f64,
+    /// Vertices that no path from a source reaches (other components, unused vertices),
+    /// whatever region the method restricted itself to.
+    pub unreachable_vertices: usize,
+}
+
+/// Computes geodesic distances from `sources` (the distance to the nearest), and the paths to
+/// `targets`. With targets, methods restrict their work to the region that can hold a
+/// shortest path (the paper's Remark 1): edge search stops once the targets are settled, the
+/// direction method works inside the region bounded by the edge-path length.
+///
+/// ```
+/// use trimetric::geodesic::{solve, Method};
+/// use trimetric::{shapes, SurfacePoint};
+/// let mesh = shapes::plane_grid(20, 20, 1.0, 1.0);
+/// let far = (mesh.vertex_count() - 1) as u32;
+/// let g = solve(&mesh, &Method::Edge, &[SurfacePoint::Vertex(0)], &[SurfacePoint::Vertex(far)])
+///     .unwrap();
+/// assert!(g.target_distances[0].unwrap() >= 2f64.sqrt() - 1e-12);
+/// ```
+pub fn solve(
+    mesh: &TriMesh,
+    method: &Method,
+    sources: &[SurfacePoint],
+    targets: &[SurfacePoint],
+) -> Result<Geodesics> {
+    check_points(mesh, sources, "source")?;
+    check_points(mesh, targets, "target")?;
+    let graph = EdgeGraph::new(mesh);
+    let result = match *method {
+        Method::Edge => edge_geodesics(mesh, &graph, sources, targets),
+        Method::Directions(options) => direction_geodesics(mesh, &graph, options, sources, targets),
+        Method::Refine { steiner } => refine_geodesics(mesh, steiner, sources, targets),
+    };
+    Ok(result)
+}
+
+fn check_points(mesh: &TriMesh, points: &[SurfacePoint], what: &str) -> Result<()> {
+    let conn = mesh.connectivity();
+    for p in points {
+        let ok = match *p {
+            SurfacePoint::Vertex(v) => {
+                (v as usize) < mesh.vertex_count() && !conn.is_unused_vertex(v)
+            }
+            SurfacePoint::Edge { edge, t } => {
+                (edge as usize) < conn.edge_count() && (0.0..=1.0).contains(&t)
+            }
+            SurfacePoint::Face { face, bary } => {
+                (face as usize) < mesh.face_count() && bary.iter().all(|b| b.is_finite())
+            }
+        };
+        if !ok {
+            return Err(crate::Error::InvalidInput(format!(
+                "{what} {p:?} is not a point of this mesh (out of range or on no face)"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Vertices of the faces/edges holding the points (where a search must arrive).
+fn corner_vertices(mesh: &TriMesh, points: &[SurfacePoint]) -> Vec<u32> {
+    let mut out: Vec<u32> = edge::seed_vertices(mesh, points)
+        .into_iter()
+        .map(|(v, _)| v)
+        .collect();
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
+fn edge_geodesics(
+    mesh: &TriMesh,
+    graph: &EdgeGraph,
+    sources: &[SurfacePoint],
+    targets: &[SurfacePoint],
+) -> Geodesics {
+    let stop = corner_vertices(mesh, targets);
+    let (field, pred) = edge::dijkstra_tree(mesh, graph, sources, &stop);
+    let paths = targets
+        .iter()
+        .map(|&t| graph_path(mesh, &field, &pred, SurfacePoint::Vertex, sources, t))
+        .collect();
+    let mut g = finish(mesh, field, paths, sources, targets);
+    // Along edges, a point inside a face is reached through its best corner.
+    g.target_distances = g
+        .paths
+        .iter()
+        .map(|p| p.as_ref().map(|p| p.length(mesh)))
+        .collect();
+    g
+}
+
+/// The path to a target in a graph search: from its best corner along predecessors to a
+/// seed, then to the source point the seed belongs to; `node` maps graph nodes to surface
+/// points. Returned from the target to the source.
+fn graph_path(
+    mesh: &TriMesh,
+    field: &DistanceField,
+    pred: &[u32],
+    node: impl Fn(u32) -> SurfacePoint,
+    sources: &[SurfacePoint],
+    target: SurfacePoint,
+) -> Option<SurfacePath> {
+    let (corner, _) = edge::seed_vertices(mesh, &[target])
+        .into_iter()
+        .filter_map(|(v, d)| field.get(v).map(|f| (v, f + d)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))?;
+    let mut vertices = edge::unwind(pred, corner);
+    vertices.reverse();
+    let mut points: Vec<SurfacePoint> = Vec::with_capacity(vertices.len() + 2);
+    if target != SurfacePoint::Vertex(corner) {
+        points.push(target);
+    }
+    points.extend(vertices.iter().map(|&v| node(v)));
+    let seed = *vertices.last()?;
+    let seed_pos = mesh.position(seed);
+    let source = sources
+        .iter()
+        .filter(|s| {
+            edge::seed_vertices(mesh, &[**s])
+                .iter()
+                .any(|(v, _)| *v == seed)
+        })
+        .min_by(|a, b| {
+            seed_pos
+                .distance(a.position(mesh))
+                .total_cmp(&seed_pos.distance(b.position(mesh)))
+        })?;
+    if *source != SurfacePoint::Vertex(seed) {
+        points.push(*source);
+    }
+    Some(SurfacePath { points })
+}
+
+fn direction_geodesics(
+    mesh: &TriMesh,
+    graph: &EdgeGraph,
+    options: DirectionOptions,
+    sources: &[SurfacePoint],
+    targets: &[SurfacePoint],
+) -> Geodesics {
+    let solver = DirectionSolver::new(mesh, options);
+    let region = (!targets.is_empty()).then(|| search_region(mesh, graph, sources, targets));
+    let field = match &region {
+        Some(active) => solver.distances_in(sources, active),
+        None => solver.distances(sources),
+    };
+    let paths = targets
+        .iter()
+        .map(|&t| solver.trace(&field, sources, t))
+        .collect();
+    let mut g = finish(mesh, field, paths, sources, targets);
+    if let Some(active) = region {
+        g.touched_fraction = active.iter().filter(|&&a| a).count() as f64 / active.len() as f64;
+    }
+    g
+}
+
+/// Vertices that can lie on a shortest path from a source to a target: those with
+/// `|v − s| + |v − t| ≤ U` for the nearest source and target, where `U` bounds every
+/// source-to-target geodesic (the longest edge-path distance to a target, plus two edge
+/// lengths of slack for the interpolation stencils).
+fn search_region(
+    mesh: &TriMesh,
+    graph: &EdgeGraph,
+    sources: &[SurfacePoint],
+    targets: &[SurfacePoint],
+) -> Vec<bool> {
+    let stop = corner_vertices(mesh, targets);
+    let (field, _) = edge::dijkstra_tree(mesh, graph, sources, &stop);
+    let bound = targets
+        .iter()
+        .filter_map(|&t| {
+            let p = t.position(mesh);
+            edge::seed_vertices(mesh, &[t])
+                .into_iter()
+                .filter_map(|(v, d)| {
+                    field
+                        .get(v)
+                        .map(|f| f + d.max(p.distance(mesh.position(v))))
+                })
+                .reduce(f64::min)
+        })
+        .fold(0.0, f64::max);
+    let slack = 4.0 * mesh.mean_edge_length();
+    let source_pos: Vec<_> = sources.iter().map(|s| s.position(mesh)).collect();
+    let target_pos: Vec<_> = targets.iter().map(|t| t.position(mesh)).collect();
+    let nearest = |q: crate::Vec3, set: &[crate::Vec3]| {
+        set.iter()
+            .map(|p| p.distance(q))
+            .fold(f64::INFINITY, f64::min)
+    };
+    mesh.positions()
+        .iter()
+        .map(|&q| nearest(q, &source_pos) + nearest(q, &target_pos) <= bound + slack)
+        .collect()
+}
+
+fn refine_geodesics(
+    mesh: &TriMesh,
+    steiner: u32,
+    sources: &[SurfacePoint],
+    targets: &[SurfacePoint],
+) -> Geodesics {
+    let graph = SteinerGraph::new(mesh, steiner.max(1));
+    let (field, pred) = graph.search(mesh, sources);
+    let node = |n: u32| graph.surface_point(n);
+    let paths = targets
+        .iter()
+        .map(|&t| graph_path(mesh, &field, &pred, node, sources, t))
+        .collect();
+    let mut g = finish(mesh, field, paths, sources, targets);
+    g.target_distances = g
+        .paths
+        .iter()
+        .map(|p| p.as_ref().map(|p| p.length(mesh)))
+        .collect();
+    g
+}
+
+fn finish(
+    mesh: &TriMesh,
+    field: DistanceField,
+    paths: Vec<Option<SurfacePath>>,
+    sources: &[SurfacePoint],
+    targets: &[SurfacePoint],
+) -> Geodesics {
+    let target_distances = targets.iter().map(|&t| field.at(mesh, t)).collect();
+    let reached = field.as_slice().iter().filter(|d| d.is_finite()).count();
+    let touched_fraction = reached as f64 / field.as_slice().len().max(1) as f64;
+    let unreachable_vertices = unreachable_count(mesh, sources);
+    Geodesics {
+        field,
+        paths,
+        target_distances,
+        touched_fraction,
+        unreachable_vertices,
+    }
+}
+
+/// Vertices outside every component that holds a source.
+fn unreachable_count(mesh: &TriMesh, sources: &[SurfacePoint]) -> usize {
+    let conn = mesh.connectivity();
+    let components = conn.components();
+    let mut reached = vec![false; components.count()];
+    for (v, _) in edge::seed_vertices(mesh, sources) {
+        for &h in conn.outgoing(v) {
+            reached[components.face_component[conn.face(h) as usize] as usize] = true;
+        }
+    }
+    (0..mesh.vertex_count() as u32)
+        .filter(|&v| {
+            conn.outgoing(v).first().is_none_or(|&h| {
+                !reached[components.face_component[conn.face(h) as usize] as usize]
+            })
+        })
+        .count()
+}
