@@ -186,3 +186,77 @@ fn shape_writes_a_closed_torus() {
     assert_eq!(v["euler_characteristic"], 0);
     assert_eq!(v["faces"], 40 * 20 * 2);
 }
+
+#[test]
+fn geodesic_json_field_and_path_outputs_follow_the_contract() {
+    let dir = tempfile::tempdir().unwrap();
+    let field = dir.path().join("d.csv");
+    let path = dir.path().join("p.json");
+    let s = sample();
+    let o = trimetric(&[
+        "geodesic",
+        s.to_str().unwrap(),
+        "--from",
+        "v100",
+        "--to",
+        "v20000",
+        "--to",
+        "10,20,60",
+        "--field-out",
+        field.to_str().unwrap(),
+        "--path-out",
+        path.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in [
+        "method",
+        "source",
+        "targets",
+        "unreachable_vertices",
+        "seconds",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["method"], "directions");
+    let t = &v["targets"][0];
+    for key in ["target", "distance", "path_length", "path_points"] {
+        assert!(t.get(key).is_some(), "missing targets[].{key}");
+    }
+    let (d, l) = (
+        t["distance"].as_f64().unwrap(),
+        t["path_length"].as_f64().unwrap(),
+    );
+    assert!(l >= d * 0.99 && l <= d * 1.06, "path {l} vs distance {d}");
+    let csv = std::fs::read_to_string(&field).unwrap();
+    assert!(csv.starts_with("vertex,distance\n0,"));
+    assert_eq!(csv.lines().count(), 30204 + 1);
+    let p: serde_json::Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    assert_eq!(p["paths"].as_array().unwrap().len(), 2);
+    assert!(p["paths"][0]["points"].as_array().unwrap().len() > 10);
+}
+
+#[test]
+fn geodesic_rejects_bad_points_without_writing() {
+    let dir = tempfile::tempdir().unwrap();
+    let field = dir.path().join("d.csv");
+    let s = sample();
+    for bad in ["v999999", "1,2", "x,y,z"] {
+        let o = trimetric(&[
+            "geodesic",
+            s.to_str().unwrap(),
+            "--from",
+            bad,
+            "--field-out",
+            field.to_str().unwrap(),
+        ]);
+        assert!(!o.status.success(), "{bad}");
+        assert!(
+            stderr(&o).starts_with("error: ") && stderr(&o).contains(bad),
+            "{}",
+            stderr(&o)
+        );
+        assert!(!field.exists());
+    }
+}

@@ -57,7 +57,23 @@ fn report(name: &str, mesh: &TriMesh, truth: &[f64]) {
         let d = solver.distances(&src);
         let ts = t.elapsed().as_secs_f64();
         let (m, x) = errors(&d, truth, 3.0 * h);
-        println!("{name:<28} {:>7} v  directions k={rings} mean {:.4}% max {:.4}%  build {tb:.3}s solve {ts:.3}s residual {:.1e}", mesh.vertex_count(), 100.0 * m, 100.0 * x, solver.fixed_point_residual(&d));
+        // Trace paths to 20 spread-out targets and compare their length with the truth.
+        let mut worst: f64 = 0.0;
+        let mut mean = 0.0;
+        let mut count = 0;
+        for k in 1..=20 {
+            let v = (k * mesh.vertex_count() / 21) as u32;
+            if truth[v as usize] < 3.0 * h {
+                continue;
+            }
+            if let Some(p) = solver.trace(&d, &src, SurfacePoint::Vertex(v)) {
+                let e = (p.length(mesh) - truth[v as usize]) / truth[v as usize];
+                worst = worst.max(e.abs());
+                mean += e.abs();
+                count += 1;
+            }
+        }
+        println!("{name:<28} {:>7} v  directions k={rings} mean {:.4}% max {:.4}%  build {tb:.3}s solve {ts:.3}s residual {:.1e}  paths {count}: mean {:.3}% max {:.3}%", mesh.vertex_count(), 100.0 * m, 100.0 * x, solver.fixed_point_residual(&d), 100.0 * mean / count.max(1) as f64, 100.0 * worst);
     }
 }
 

@@ -2,6 +2,7 @@
 
 mod common;
 mod connectivity;
+mod geodesic;
 mod io;
 mod properties;
 mod repair;

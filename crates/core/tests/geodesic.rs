@@ -1,0 +1,354 @@
+//! Geodesic distances and paths against analytic truth: spheres (great-circle distance),
+//! planes (Euclidean), cylinders (unrolled), at two resolutions.
+
+use proptest::prelude::*;
+use trimetric::geodesic::directions::{DirectionOptions, DirectionSolver};
+use trimetric::geodesic::edge::{self, EdgeGraph};
+use trimetric::geodesic::{solve, DistanceField, Method};
+use trimetric::{shapes, SurfacePoint, TriMesh, Vec3};
+
+/// Mean and max relative error over vertices at least `min_distance` from the source.
+fn relative_errors(field: &DistanceField, truth: &[f64], min_distance: f64) -> (f64, f64) {
+    let errors: Vec<f64> = truth
+        .iter()
+        .enumerate()
+        .filter(|(_, &t)| t >= min_distance)
+        .map(|(v, &t)| (field.get(v as u32).expect("reachable") - t).abs() / t)
+        .collect();
+    (
+        errors.iter().sum::<f64>() / errors.len() as f64,
+        errors.iter().copied().fold(0.0, f64::max),
+    )
+}
+
+fn great_circle(mesh: &TriMesh, from: u32) -> Vec<f64> {
+    let a = mesh.position(from);
+    mesh.positions()
+        .iter()
+        .map(|p| a.dot(*p).clamp(-1.0, 1.0).acos())
+        .collect()
+}
+
+fn euclidean(mesh: &TriMesh, from: u32) -> Vec<f64> {
+    let a = mesh.position(from);
+    mesh.positions().iter().map(|p| a.distance(*p)).collect()
+}
+
+fn directions(mesh: &TriMesh, rings: u8) -> DirectionSolver<'_> {
+    DirectionSolver::new(
+        mesh,
+        DirectionOptions {
+            rings,
+            directions_per_edge: None,
+        },
+    )
+}
+
+#[test]
+fn directions_k2_meets_the_accuracy_goal_and_converges_on_spheres() {
+    let mut previous = [f64::INFINITY; 2];
+    for subdivisions in [5, 6] {
+        let meshes = [
+            shapes::icosphere(1.0, subdivisions),
+            shapes::jittered_sphere(1.0, subdivisions, 0.3, 1),
+        ];
+        for (kind, mesh) in meshes.iter().enumerate() {
+            let truth = great_circle(mesh, 0);
+            let d = directions(mesh, 2).distances(&[SurfacePoint::Vertex(0)]);
+            let (mean, max) = relative_errors(&d, &truth, 3.0 * mesh.mean_edge_length());
+            assert!(mean < 0.005, "{subdivisions}: mean {mean}");
+            assert!(max < 0.04, "{subdivisions}: max {max}");
+            assert!(mean < previous[kind], "error shrinks under refinement");
+            previous[kind] = mean;
+        }
+    }
+}
+
+#[test]
+fn edge_distances_are_the_known_zigzag_error_and_directions_beat_them() {
+    let mesh = shapes::icosphere(1.0, 5);
+    let truth = great_circle(&mesh, 0);
+    let h = mesh.mean_edge_length();
+    let graph = EdgeGraph::new(&mesh);
+    let (edge_mean, _) = relative_errors(
+        &edge::dijkstra(&mesh, &graph, &[SurfacePoint::Vertex(0)]),
+        &truth,
+        3.0 * h,
+    );
+    assert!(
+        edge_mean > 0.05 && edge_mean < 0.12,
+        "edge mean {edge_mean}"
+    );
+    let mut last = edge_mean;
+    for rings in 1..=3 {
+        let (mean, _) = relative_errors(
+            &directions(&mesh, rings).distances(&[SurfacePoint::Vertex(0)]),
+            &truth,
+            3.0 * h,
+        );
+        assert!(mean < last, "rings {rings}: {mean} not below {last}");
+        last = mean;
+    }
+}
+
+#[test]
+fn directions_on_a_perturbed_plane_are_nearly_euclidean() {
+    for n in [60, 120] {
+        let mesh = shapes::perturbed_plane_grid(n, n, 1.0, 1.0, 0.3, 5);
+        let truth = euclidean(&mesh, 0);
+        let d = directions(&mesh, 2).distances(&[SurfacePoint::Vertex(0)]);
+        let (mean, max) = relative_errors(&d, &truth, 3.0 * mesh.mean_edge_length());
+        assert!(mean < 0.003 && max < 0.03, "n {n}: mean {mean} max {max}");
+    }
+}
+
+#[test]
+fn directions_on_a_cylinder_match_the_unrolled_distance() {
+    let (r, height) = (1.0, 2.0);
+    let mesh = shapes::cylinder(r, height, 128, 64);
+    let src = 0u32;
+    let a = mesh.position(src);
+    let truth: Vec<f64> = mesh
+        .positions()
+        .iter()
+        .map(|p| {
+            let dphi = (p.y.atan2(p.x) - a.y.atan2(a.x)).rem_euclid(std::f64::consts::TAU);
+            let arc = r * dphi.min(std::f64::consts::TAU - dphi);
+            (arc * arc + (p.z - a.z).powi(2)).sqrt()
+        })
+        .collect();
+    let d = directions(&mesh, 2).distances(&[SurfacePoint::Vertex(src)]);
+    let (mean, max) = relative_errors(&d, &truth, 3.0 * mesh.mean_edge_length());
+    // The source sits on a rim; the largest relative errors are next to it.
+    assert!(mean < 0.005 && max < 0.05, "mean {mean} max {max}");
+}
+
+#[test]
+fn the_label_setting_result_is_the_fixed_point_of_the_papers_iteration() {
+    for mesh in [
+        shapes::jittered_sphere(1.0, 4, 0.3, 2),
+        shapes::perturbed_plane_grid(40, 40, 1.0, 1.0, 0.3, 1),
+    ] {
+        for rings in 1..=3 {
+            let solver = directions(&mesh, rings);
+            let d = solver.distances(&[SurfacePoint::Vertex(3)]);
+            let residual = solver.fixed_point_residual(&d);
+            assert!(residual <= 1e-12, "rings {rings}: residual {residual}");
+        }
+    }
+}
+
+#[test]
+fn sampled_directions_approach_the_continuous_limit() {
+    let mesh = shapes::icosphere(1.0, 4);
+    let truth = great_circle(&mesh, 0);
+    let h = mesh.mean_edge_length();
+    let err = |samples| {
+        let s = DirectionSolver::new(
+            &mesh,
+            DirectionOptions {
+                rings: 2,
+                directions_per_edge: samples,
+            },
+        );
+        relative_errors(&s.distances(&[SurfacePoint::Vertex(0)]), &truth, 3.0 * h).0
+    };
+    let (one, eight, exact) = (err(Some(1)), err(Some(8)), err(None));
+    assert!(
+        one > eight && eight >= exact * 0.999,
+        "{one} {eight} {exact}"
+    );
+}
+
+#[test]
+fn relaxation_reaches_dijkstra_exactly() {
+    let mesh = shapes::jittered_sphere(1.0, 4, 0.3, 9);
+    let graph = EdgeGraph::new(&mesh);
+    let sources = [
+        SurfacePoint::Vertex(7),
+        SurfacePoint::Face {
+            face: 100,
+            bary: [0.2, 0.3, 0.5],
+        },
+    ];
+    let d = edge::dijkstra(&mesh, &graph, &sources);
+    let (r, sweeps) = edge::relaxation(&mesh, &graph, &sources, 10_000);
+    assert_eq!(d, r, "same fixed point, bit for bit");
+    assert!(sweeps > 5 && sweeps < 10_000);
+}
+
+#[test]
+fn point_to_point_searches_touch_a_fraction_of_the_mesh() {
+    let mesh = shapes::perturbed_plane_grid(100, 100, 1.0, 1.0, 0.2, 3);
+    let graph = EdgeGraph::new(&mesh);
+    let (a, b) = (50 * 101 + 10, 50 * 101 + 30);
+    let p = edge::shortest_path(&mesh, &graph, a, b).unwrap();
+    assert!(
+        p.touched_fraction < 0.1,
+        "A* touched {}",
+        p.touched_fraction
+    );
+    let full = edge::dijkstra(&mesh, &graph, &[SurfacePoint::Vertex(a)]);
+    assert!((p.distance - full.get(b).unwrap()).abs() < 1e-12);
+    let g = solve(
+        &mesh,
+        &Method::Directions(DirectionOptions::default()),
+        &[SurfacePoint::Vertex(a)],
+        &[SurfacePoint::Vertex(b)],
+    )
+    .unwrap();
+    assert!(
+        g.touched_fraction < 0.2,
+        "directions region {}",
+        g.touched_fraction
+    );
+    let straight = mesh.position(a).distance(mesh.position(b));
+    let got = g.target_distances[0].unwrap();
+    assert!(
+        (got - straight).abs() < 0.003 * straight,
+        "{got} vs {straight}"
+    );
+}
+
+#[test]
+fn traced_paths_cross_faces_end_at_the_source_and_are_nearly_geodesic() {
+    let mesh = shapes::icosphere(1.0, 5);
+    let truth = great_circle(&mesh, 0);
+    let src = [SurfacePoint::Vertex(0)];
+    let solver = directions(&mesh, 2);
+    let d = solver.distances(&src);
+    let mut errors = Vec::new();
+    for k in 1..=20u32 {
+        let v = k * 500;
+        let path = solver.trace(&d, &src, SurfacePoint::Vertex(v)).unwrap();
+        assert_eq!(
+            path.points.last(),
+            Some(&src[0]),
+            "ends exactly at the source"
+        );
+        assert!(
+            path.points
+                .iter()
+                .any(|p| matches!(p, SurfacePoint::Edge { .. })),
+            "crosses faces"
+        );
+        for p in path.positions(&mesh) {
+            assert!((p.norm() - 1.0).abs() < 2e-3, "on the surface");
+        }
+        errors.push((path.length(&mesh) - truth[v as usize]) / truth[v as usize]);
+    }
+    let mean = errors.iter().map(|e| e.abs()).sum::<f64>() / errors.len() as f64;
+    assert!(mean < 0.005, "mean path error {mean}");
+    assert!(errors.iter().all(|e| e.abs() < 0.02), "{errors:?}");
+}
+
+#[test]
+fn paths_are_shorter_than_edge_paths_by_a_wide_margin() {
+    let mesh = shapes::perturbed_plane_grid(80, 80, 1.0, 1.0, 0.3, 2);
+    let (a, b) = (SurfacePoint::Vertex(0), SurfacePoint::Vertex(80 * 81 + 40));
+    let edge = solve(&mesh, &Method::Edge, &[a], &[b]).unwrap();
+    let dir = solve(
+        &mesh,
+        &Method::Directions(DirectionOptions::default()),
+        &[a],
+        &[b],
+    )
+    .unwrap();
+    let refine = solve(&mesh, &Method::Refine { steiner: 3 }, &[a], &[b]).unwrap();
+    let straight = a.position(&mesh).distance(b.position(&mesh));
+    let len = |g: &trimetric::geodesic::Geodesics| g.paths[0].as_ref().unwrap().length(&mesh);
+    assert!(len(&edge) > 1.03 * straight);
+    assert!(len(&refine) < len(&edge) && len(&refine) > straight);
+    assert!(
+        (len(&dir) - straight).abs() < 0.003 * straight,
+        "{} vs {straight}",
+        len(&dir)
+    );
+}
+
+#[test]
+fn other_components_are_unreachable_not_far() {
+    let a = shapes::icosphere(1.0, 2);
+    let (mut p, mut f) = a.into_parts();
+    let off = p.len() as u32;
+    let b = shapes::icosphere(1.0, 2);
+    p.extend(b.positions().iter().map(|&q| q + Vec3::new(5.0, 0.0, 0.0)));
+    f.extend(b.faces().iter().map(|t| t.map(|i| i + off)));
+    let mesh = TriMesh::new(p, f).unwrap();
+    for method in [
+        Method::Edge,
+        Method::Directions(DirectionOptions::default()),
+        Method::Refine { steiner: 2 },
+    ] {
+        let g = solve(
+            &mesh,
+            &method,
+            &[SurfacePoint::Vertex(0)],
+            &[SurfacePoint::Vertex(off + 3)],
+        )
+        .unwrap();
+        assert_eq!(g.unreachable_vertices, off as usize, "{method:?}");
+        assert_eq!(g.target_distances[0], None);
+        assert!(g.paths[0].is_none());
+    }
+}
+
+#[test]
+fn face_scans_with_boundaries_get_paths_with_every_method() {
+    let Some(dir) = crate::common::shared_data() else {
+        return;
+    };
+    let mesh = trimetric::io::read(dir.join("faces/stfaces_neutral.ply")).unwrap();
+    let (a, b) = (SurfacePoint::Vertex(1000), SurfacePoint::Vertex(5000));
+    let mut lengths = Vec::new();
+    for method in [
+        Method::Edge,
+        Method::Directions(DirectionOptions::default()),
+        Method::Refine { steiner: 3 },
+    ] {
+        let g = solve(&mesh, &method, &[a], &[b]).unwrap();
+        let path = g.paths[0]
+            .as_ref()
+            .unwrap_or_else(|| panic!("{method:?}: no path"));
+        assert_eq!(path.points.last(), Some(&a));
+        lengths.push(path.length(&mesh));
+    }
+    assert!(
+        lengths[1] < lengths[0] && lengths[2] < lengths[0],
+        "{lengths:?}"
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    #[test]
+    fn direction_distances_are_at_least_euclidean_and_nearly_symmetric(a in 0u32..2562, b in 0u32..2562) {
+        let mesh = shapes::icosphere(1.0, 4);
+        let solver = directions(&mesh, 2);
+        let from_a = solver.distances(&[SurfacePoint::Vertex(a)]);
+        let from_b = solver.distances(&[SurfacePoint::Vertex(b)]);
+        let (ab, ba) = (from_a.get(b).unwrap(), from_b.get(a).unwrap());
+        let chord = mesh.position(a).distance(mesh.position(b));
+        prop_assert!(ab >= chord * (1.0 - 1e-9));
+        prop_assert!((ab - ba).abs() <= 0.02 * ab.max(mesh.mean_edge_length()));
+    }
+
+    #[test]
+    fn distances_are_invariant_under_rigid_motion_and_scale(angle in 0.0f64..6.28, scale in 0.1f64..10.0, shift in -5.0f64..5.0) {
+        let mesh = shapes::perturbed_plane_grid(20, 20, 1.0, 1.0, 0.3, 4);
+        let (c, s) = (angle.cos(), angle.sin());
+        let moved: Vec<Vec3> = mesh
+            .positions()
+            .iter()
+            .map(|p| Vec3::new(c * p.x - s * p.z, p.y, s * p.x + c * p.z) * scale + Vec3::new(shift, -shift, 2.0 * shift))
+            .collect();
+        let other = TriMesh::new(moved, mesh.faces().to_vec()).unwrap();
+        let d1 = directions(&mesh, 2).distances(&[SurfacePoint::Vertex(5)]);
+        let d2 = directions(&other, 2).distances(&[SurfacePoint::Vertex(5)]);
+        for v in 0..mesh.vertex_count() as u32 {
+            let (x, y) = (d1.get(v).unwrap() * scale, d2.get(v).unwrap());
+            prop_assert!((x - y).abs() <= 1e-9 * (1.0 + y));
+        }
+    }
+}
