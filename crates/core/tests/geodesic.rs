@@ -335,7 +335,7 @@ proptest! {
     }
 
     #[test]
-    fn distances_are_invariant_under_rigid_motion_and_scale(angle in 0.0f64..6.28, scale in 0.1f64..10.0, shift in -5.0f64..5.0) {
+    fn distances_are_invariant_under_rigid_motion_and_scale(angle in 0.0f64..std::f64::consts::TAU, scale in 0.1f64..10.0, shift in -5.0f64..5.0) {
         let mesh = shapes::perturbed_plane_grid(20, 20, 1.0, 1.0, 0.3, 4);
         let (c, s) = (angle.cos(), angle.sin());
         let moved: Vec<Vec3> = mesh
