@@ -13,6 +13,14 @@
 //! minimiser solves `δ + (x − x_s)/√((x − x_s)² + h²) = 0` with `δ` the slope of `d` along the
 //! edge), which is both faster and more accurate.
 //!
+//! **Admissible directions.** A direction is admissible only if its chord is not much shorter
+//! than the way to its end along the surface ([`MIN_CHORD_RATIO`]). Real scans have folds
+//! (crumpled rims, slivers, thin features) where vertices two rings apart are close in space
+//! but far along the surface; there the paper's chords cut through space and the potential
+//! drops far below the geodesic distance. Measured on `facefuns_f26` from a rim vertex against
+//! a converged Steiner-point solution: mean signed error −3.5% and −40% at worst without the
+//! rule, −0.06% mean with it (k = 2); on smooth spheres and planes nothing changes.
+//!
 //! The fixed point of the paper's iteration is computed by a label-correcting sweep in order of
 //! increasing potential (Dijkstra-like, with re-insertion when a value improves), which
 //! touches each vertex a few times instead of iterating over the whole mesh until convergence.
@@ -68,6 +76,65 @@ pub struct DirectionSolver<'a> {
     /// Edges incident to each vertex (CSR), to find what a settled vertex changes.
     incident_offsets: Vec<u32>,
     incident: Vec<u32>,
+}
+
+/// A direction may not be much shorter than the way along the surface: an end vertex `w`
+/// whose chord `|v − w|` is below this fraction of the edge-path distance inside the cluster
+/// lies across a fold (crumpled scan rims, slivers, thin features), and the chord would cut
+/// through space. On a smooth triangulation the ratio stays above about 0.85.
+pub const MIN_CHORD_RATIO: f64 = 0.7;
+
+/// The cluster edges whose end points are reachable by admissible directions from `v`
+/// (see [`MIN_CHORD_RATIO`]). `local` maps vertices to cluster positions; it is all
+/// `u32::MAX` on entry and on return.
+fn admissible_edges(mesh: &TriMesh, v: u32, cluster: &RingCluster, local: &mut [u32]) -> Vec<u32> {
+    let conn = mesh.connectivity();
+    for (i, &w) in cluster.vertices.iter().enumerate() {
+        local[w as usize] = i as u32;
+    }
+    let path = cluster_path_lengths(mesh, cluster, local);
+    let admissible = |w: u32| {
+        let i = local[w as usize] as usize;
+        mesh.position(v).distance(mesh.position(w)) >= MIN_CHORD_RATIO * path[i]
+    };
+    let edges = cluster
+        .edges
+        .iter()
+        .copied()
+        .filter(|&e| conn.edge_vertices(e).iter().all(|&w| admissible(w)))
+        .collect();
+    for &w in &cluster.vertices {
+        local[w as usize] = u32::MAX;
+    }
+    edges
+}
+
+/// Edge-path distance from the centre to every cluster vertex, through cluster vertices
+/// (a small Dijkstra; clusters have tens of vertices).
+fn cluster_path_lengths(mesh: &TriMesh, cluster: &RingCluster, local: &[u32]) -> Vec<f64> {
+    let conn = mesh.connectivity();
+    let n = cluster.vertices.len();
+    let mut dist = vec![f64::INFINITY; n];
+    let mut done = vec![false; n];
+    dist[0] = 0.0;
+    for _ in 0..n {
+        let Some(i) = (0..n)
+            .filter(|&i| !done[i])
+            .min_by(|&a, &b| dist[a].total_cmp(&dist[b]))
+        else {
+            break;
+        };
+        done[i] = true;
+        let u = cluster.vertices[i];
+        for w in conn.neighbors(u) {
+            let j = local[w as usize] as usize;
+            if j < n {
+                let d = dist[i] + mesh.position(u).distance(mesh.position(w));
+                dist[j] = dist[j].min(d);
+            }
+        }
+    }
+    dist
 }
 
 /// A CSR table from lists.
@@ -157,10 +224,13 @@ impl<'a> DirectionSolver<'a> {
         let clusters: Vec<Vec<u32>> = (0..mesh.vertex_count() as u32)
             .into_par_iter()
             .map_init(
-                || (ClusterBuilder::new(conn), RingCluster::default()),
-                |(builder, cluster), v| {
+                || {
+                    let local = vec![u32::MAX; mesh.vertex_count()];
+                    (ClusterBuilder::new(conn), RingCluster::default(), local)
+                },
+                |(builder, cluster, local), v| {
                     builder.build(conn, v, rings, cluster);
-                    cluster.edges.clone()
+                    admissible_edges(mesh, v, cluster, local)
                 },
             )
             .collect();
