@@ -1,14 +1,18 @@
 //! `trimetric demo`: the main job on the bundled sample face scan.
 //!
 //! The sample is `data/facefuns_f26.ply` (MIT, see `data/README.md`), compiled into the
-//! binary so the demo runs from any directory. For now the demo validates the scan and shows
-//! what `repair` would do; it grows as capabilities land.
+//! binary so the demo runs from any directory. The demo validates the scan, shows what
+//! `repair` would do, and measures geodesic distances from the most protruding point (the
+//! nose tip in this upright, z-forward frame) to the leftmost and rightmost points, along
+//! edges and with the paper's direction method; it grows as capabilities land.
 
 use anyhow::Result;
 use serde::Serialize;
+use trimetric::geodesic::{self, Method};
 use trimetric::io::{self, Format};
 use trimetric::repair::{self, Action, RepairOptions};
 use trimetric::validate::{self, Report};
+use trimetric::{SurfacePoint, TriMesh};
 
 use crate::cli::DemoArgs;
 use crate::output;
@@ -22,6 +26,56 @@ struct DemoJson<'a> {
     sample: &'a str,
     validation: &'a Report,
     repair_would: &'a [Action],
+    geodesics: &'a [Measurement],
+}
+
+/// One demo distance: from the nose tip to an extreme point, by one method.
+#[derive(Serialize)]
+struct Measurement {
+    to: &'static str,
+    method: &'static str,
+    straight: f64,
+    geodesic: Option<f64>,
+    path_length: Option<f64>,
+    seconds: f64,
+}
+
+/// The vertex that maximises `key`.
+fn extreme(mesh: &TriMesh, key: impl Fn(trimetric::Vec3) -> f64) -> u32 {
+    (0..mesh.vertex_count() as u32)
+        .max_by(|&a, &b| key(mesh.position(a)).total_cmp(&key(mesh.position(b))))
+        .unwrap_or(0)
+}
+
+/// Geodesics from the nose tip to the leftmost and rightmost points, by edge and directions.
+fn measure(mesh: &TriMesh) -> Result<Vec<Measurement>> {
+    let tip = extreme(mesh, |p| p.z);
+    let sides = [
+        ("leftmost point", extreme(mesh, |p| -p.x)),
+        ("rightmost point", extreme(mesh, |p| p.x)),
+    ];
+    let methods = [Method::Edge, Method::Directions(Default::default())];
+    let mut out = Vec::new();
+    for (name, v) in sides {
+        for method in &methods {
+            let started = std::time::Instant::now();
+            let g = geodesic::solve(
+                mesh,
+                method,
+                &[SurfacePoint::Vertex(tip)],
+                &[SurfacePoint::Vertex(v)],
+            )?;
+            out.push(Measurement {
+                to: name,
+                method: method.name(),
+                straight: mesh.position(tip).distance(mesh.position(v)),
+                geodesic: g.target_distances[0],
+                path_length: g.paths[0].as_ref().map(|p| p.length(mesh)),
+                seconds: started.elapsed().as_secs_f64(),
+            });
+        }
+    }
+    Ok(out)
 }
 
 pub fn run(args: DemoArgs, mut steps: Steps) -> Result<()> {
@@ -31,17 +85,33 @@ pub fn run(args: DemoArgs, mut steps: Steps) -> Result<()> {
     let (fixed, _) = steps.run("trying a repair", || {
         repair::repair(&mesh, RepairOptions::default())
     });
+    let (geodesics, _) = steps.run("measuring geodesics", || measure(&mesh));
+    let geodesics = geodesics?;
     drop(steps);
     if args.json {
         return output::print_json(&DemoJson {
             sample: SAMPLE_NAME,
             validation: &report,
             repair_would: &fixed.actions,
+            geodesics: &geodesics,
         });
     }
     let mut text = String::from("trimetric demo: validation report of the bundled face scan\n\n");
     text.push_str(&super::info::report_text(SAMPLE_NAME, &report));
     text.push_str("\nrepair would:\n");
     text.push_str(&super::repair::actions_text(&fixed.actions));
+    text.push_str("\ngeodesic distances from the nose tip (mm):\n");
+    let fmt = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.2}"));
+    for m in &geodesics {
+        text.push_str(&format!(
+            "  to the {:<16} {:<10} straight {:>7.2}  geodesic {:>7}  path {:>7}  ({:.3} s)\n",
+            m.to,
+            m.method,
+            m.straight,
+            fmt(m.geodesic),
+            fmt(m.path_length),
+            m.seconds
+        ));
+    }
     output::print(&text)
 }

@@ -65,6 +65,8 @@ impl Default for DirectionOptions {
 #[derive(Clone, Debug)]
 pub struct DirectionSolver<'a> {
     mesh: &'a TriMesh,
+    /// Vertices the solver works on (`None`: all).
+    region: Option<Vec<bool>>,
     options: DirectionOptions,
     edge_ends: Vec<[u32; 2]>,
     /// For each vertex, the edges of its ring cluster (CSR).
@@ -219,8 +221,20 @@ pub(crate) fn edge_minimum(
 impl<'a> DirectionSolver<'a> {
     /// Precomputes the cluster edges of every vertex (in parallel).
     pub fn new(mesh: &'a TriMesh, options: DirectionOptions) -> Self {
+        Self::build(mesh, options, None)
+    }
+
+    /// A solver that only works on the vertices where `active` is true (others stay
+    /// unreachable): the paper's restriction of the region to where a path can run. Only
+    /// those vertices' stencils are built.
+    pub fn in_region(mesh: &'a TriMesh, options: DirectionOptions, active: Vec<bool>) -> Self {
+        Self::build(mesh, options, Some(active))
+    }
+
+    fn build(mesh: &'a TriMesh, options: DirectionOptions, region: Option<Vec<bool>>) -> Self {
         let conn = mesh.connectivity();
         let rings = options.rings.clamp(1, 3);
+        let active = |v: u32| region.as_ref().is_none_or(|a| a[v as usize]);
         let clusters: Vec<Vec<u32>> = (0..mesh.vertex_count() as u32)
             .into_par_iter()
             .map_init(
@@ -229,6 +243,9 @@ impl<'a> DirectionSolver<'a> {
                     (ClusterBuilder::new(conn), RingCluster::default(), local)
                 },
                 |(builder, cluster, local), v| {
+                    if !active(v) {
+                        return Vec::new();
+                    }
                     builder.build(conn, v, rings, cluster);
                     admissible_edges(mesh, v, cluster, local)
                 },
@@ -248,6 +265,7 @@ impl<'a> DirectionSolver<'a> {
         };
         DirectionSolver {
             mesh,
+            region,
             options: DirectionOptions { rings, ..options },
             edge_ends,
             stencil_offsets,
@@ -292,16 +310,10 @@ impl<'a> DirectionSolver<'a> {
     /// assert!((d.get(far).unwrap() - straight).abs() < 0.01 * straight);
     /// ```
     pub fn distances(&self, sources: &[SurfacePoint]) -> DistanceField {
-        self.solve(sources, None)
+        self.solve(sources)
     }
 
-    /// The potential on the vertices where `active` is true only (others stay unreachable):
-    /// the paper's restriction of the region to where the path can run.
-    pub fn distances_in(&self, sources: &[SurfacePoint], active: &[bool]) -> DistanceField {
-        self.solve(sources, Some(active))
-    }
-
-    fn solve(&self, sources: &[SurfacePoint], active: Option<&[bool]>) -> DistanceField {
+    fn solve(&self, sources: &[SurfacePoint]) -> DistanceField {
         let n = self.mesh.vertex_count();
         let mut dist = vec![f64::INFINITY; n];
         let mut heap = BinaryHeap::new();
@@ -311,7 +323,7 @@ impl<'a> DirectionSolver<'a> {
                 heap.push(Entry { key: d, vertex: v });
             }
         }
-        let active = |v: u32| active.is_none_or(|a| a[v as usize]);
+        let active = |v: u32| self.region.as_ref().is_none_or(|a| a[v as usize]);
         // Label-setting pass: vertices settled before the current one are not revisited.
         self.propagate(&mut dist, &mut heap, &active, true);
         // Correcting pass: wherever one more sweep of the iteration would still lower a value,

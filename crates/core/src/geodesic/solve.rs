@@ -188,19 +188,22 @@ fn direction_geodesics(
     sources: &[SurfacePoint],
     targets: &[SurfacePoint],
 ) -> Geodesics {
-    let solver = DirectionSolver::new(mesh, options);
     let region = (!targets.is_empty()).then(|| search_region(mesh, graph, sources, targets));
-    let field = match &region {
-        Some(active) => solver.distances_in(sources, active),
-        None => solver.distances(sources),
+    let fraction = region
+        .as_ref()
+        .map(|active| active.iter().filter(|&&a| a).count() as f64 / active.len().max(1) as f64);
+    let solver = match region {
+        Some(active) => DirectionSolver::in_region(mesh, options, active),
+        None => DirectionSolver::new(mesh, options),
     };
+    let field = solver.distances(sources);
     let paths = targets
         .iter()
         .map(|&t| solver.trace(&field, sources, t))
         .collect();
     let mut g = finish(mesh, field, paths, sources, targets);
-    if let Some(active) = region {
-        g.touched_fraction = active.iter().filter(|&&a| a).count() as f64 / active.len() as f64;
+    if let Some(f) = fraction {
+        g.touched_fraction = f;
     }
     g
 }
