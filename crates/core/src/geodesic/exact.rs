@@ -1,0 +1,204 @@
+//! Exact polyhedral geodesic distances by window propagation.
+//!
+//! The mesh is taken as what it is, a piecewise flat surface, and the length of the shortest
+//! path on it is computed without approximation (up to rounding). This is the accuracy
+//! anchor the approximate methods are measured against.
+//!
+//! # Algorithm
+//! The continuous Dijkstra of Mitchell, Mount and Papadimitriou (1987) with the practical
+//! scheme of Surazhsky, Surazhsky, Kirsanov, Gortler and Hoppe, *Fast exact and approximate
+//! geodesics on meshes* (SIGGRAPH 2005):
+//! - A *window* is an interval of an edge whose points are reached by straight lines, in the
+//!   unfolding of the faces crossed, from one *pseudo-source* (a source, or a vertex where
+//!   shortest paths bend) at known distance `σ`; the distance at a point `p` of the window is
+//!   `σ + |src − p|`.
+//! - Sources emit windows onto the sides of the faces they touch. A window is *propagated*
+//!   across the face in front of it: the light through its interval falls onto up to two
+//!   child windows on the face's other sides.
+//! - Each edge keeps the lower envelope of its windows (from both sides): a new window is cut
+//!   where its distance function crosses the existing ones (a quadratic equation) and only
+//!   the pieces where it is strictly shorter survive; the existing windows are trimmed to
+//!   the rest. This is what keeps the number of windows small.
+//! - A window reaching an end of its edge sets that vertex's distance. Saddle vertices (angle
+//!   sum ≥ 2π), boundary vertices with angle sum ≥ π and vertices joining several fans become
+//!   pseudo-sources, emitting windows into every face around them: only there can shortest
+//!   paths turn (around a hole's corner, over a saddle).
+//! - Windows are processed in order of their smallest distance from a binary heap, so a
+//!   point-to-point query can stop as soon as the smallest queued distance passes the
+//!   targets' distances.
+//!
+//! The windows left on the edges after a run answer [`ExactSolver::distance_at`] for any
+//! surface point exactly (the shortest path's last straight piece starts at a source, a
+//! vertex, or a window point on a side of the face) and [`ExactSolver::path`] walks back from
+//! window to window.
+//!
+//! # Complexity
+//! Worst case O(n² log n) time and O(n²) windows for n vertices (MMP); on meshes of face
+//! scans and spheres the number of windows stays within a small multiple of the edge count
+//! and the run time grows like n log n to n^1.5. Each window takes 48 bytes; buffers are
+//! reused between runs of the same [`ExactSolver`].
+//!
+//! # Numerical tolerances
+//! All arithmetic is `f64`. Two distances within a relative 1e-12 are a tie, and the window
+//! already on an edge keeps it (no fragmentation by rounding). Windows and window pieces
+//! shorter than 1e-10 of their edge are dropped, and a window within 2e-10 of an edge's end
+//! counts as reaching that vertex. Vertices whose angle sum is within 1e-9 of flat are
+//! treated as possible bends (extra windows that lose every comparison, never a missed
+//! saddle). Sources within 1e-12 (barycentric) of an edge or vertex are snapped onto it.
+//! Together these keep the distances within about 1e-12 relative of the exact polyhedral
+//! distance on well-shaped meshes; sliver triangles only lose what their rounding loses.
+//!
+//! # Example
+//! ```
+//! use trimetric::{geodesic::exact::ExactSolver, shapes, SurfacePoint};
+//! let mesh = shapes::plane_grid(10, 10, 1.0, 1.0);
+//! let mut solver = ExactSolver::new(&mesh)?;
+//! // From corner (−0.5, −0.5) to corner (0.5, 0.5): straight across the plane.
+//! let field = solver.distances(&[SurfacePoint::Vertex(0)]);
+//! assert!((field.get(120).unwrap() - 2f64.sqrt()).abs() < 1e-12);
+//! # Ok::<(), trimetric::Error>(())
+//! ```
+
+mod propagate;
+mod query;
+mod surface;
+mod window;
+
+#[cfg(test)]
+mod tests;
+
+use crate::error::Result;
+use crate::geodesic::{DistanceField, SurfacePath};
+use crate::mesh::TriMesh;
+use crate::surface_point::SurfacePoint;
+
+use propagate::Run;
+use surface::Surface;
+
+/// Exact geodesic distances and shortest paths on one mesh.
+///
+/// Building the solver checks the mesh and unfolds its faces once; every run reuses the
+/// buffers of the previous one. Boundaries, holes, several components and sliver triangles
+/// are fine; non-manifold edges and inconsistent orientation are not (see [`Self::new`]).
+/// Queries ([`Self::distance_at`], [`Self::path`]) answer from the last run.
+///
+/// # Example
+/// ```
+/// use trimetric::{geodesic::exact::ExactSolver, shapes, SurfacePoint};
+/// let mesh = shapes::icosphere(1.0, 3);
+/// let mut solver = ExactSolver::new(&mesh)?;
+/// let field = solver.distances(&[SurfacePoint::Vertex(0)]);
+/// // Vertex 0 and its antipode 3 are half a great circle apart, up to the chord error.
+/// let d = field.get(3).unwrap();
+/// assert!((d - std::f64::consts::PI).abs() < 0.02);
+/// let path = solver.path(SurfacePoint::Vertex(3)).unwrap();
+/// assert!((path.length(&mesh) - d).abs() < 1e-9);
+/// assert_eq!(path.points.last(), Some(&SurfacePoint::Vertex(0)));
+/// # Ok::<(), trimetric::Error>(())
+/// ```
+pub struct ExactSolver<'a> {
+    surface: Surface<'a>,
+    run: Run,
+}
+
+impl<'a> ExactSolver<'a> {
+    /// Prepares exact geodesics on `mesh`.
+    ///
+    /// # Errors
+    /// [`Error::Topology`](crate::Error::Topology) when an edge is shared by more than two
+    /// faces or by two faces of opposite orientation (run [`repair`](crate::repair) first),
+    /// [`Error::InvalidInput`](crate::Error::InvalidInput) for a used vertex with a
+    /// non-finite coordinate. Faces that repeat a vertex are ignored.
+    pub fn new(mesh: &'a TriMesh) -> Result<Self> {
+        let surface = Surface::new(mesh)?;
+        let run = Run::new(&surface);
+        Ok(ExactSolver { surface, run })
+    }
+
+    /// The exact distance from the nearest of `sources` at every vertex; vertices no source
+    /// reaches (other components) are unreachable.
+    ///
+    /// # Panics
+    /// If a source names a vertex, edge or face the mesh does not have.
+    pub fn distances(&mut self, sources: &[SurfacePoint]) -> DistanceField {
+        self.run.solve(&self.surface, sources, &[]);
+        DistanceField::new(self.run.distance.clone())
+    }
+
+    /// Like [`Self::distances`], but stops as soon as the distances at all `targets` are
+    /// final. Vertices whose distance is not final yet are reported unreachable. Also
+    /// returns the fraction of vertices the run reached, a measure of the work saved.
+    ///
+    /// # Example
+    /// ```
+    /// use trimetric::{geodesic::exact::ExactSolver, shapes, SurfacePoint};
+    /// let mesh = shapes::plane_grid(40, 40, 1.0, 1.0);
+    /// let mut solver = ExactSolver::new(&mesh)?;
+    /// let (field, touched) =
+    ///     solver.distances_until(&[SurfacePoint::Vertex(820)], &[SurfacePoint::Vertex(822)]);
+    /// assert!((field.get(822).unwrap() - 0.05).abs() < 1e-12);
+    /// assert!(touched < 0.1);
+    /// # Ok::<(), trimetric::Error>(())
+    /// ```
+    pub fn distances_until(
+        &mut self,
+        sources: &[SurfacePoint],
+        targets: &[SurfacePoint],
+    ) -> (DistanceField, f64) {
+        let final_up_to = self.run.solve(&self.surface, sources, targets);
+        let distances = self
+            .run
+            .distance
+            .iter()
+            .map(|&d| if d <= final_up_to { d } else { f64::INFINITY })
+            .collect();
+        let vertices = self.surface.mesh.vertex_count().max(1);
+        let touched = self.run.touched_vertex_count() as f64 / vertices as f64;
+        (DistanceField::new(distances), touched)
+    }
+
+    /// The exact distance at any surface point from the windows of the last run (not an
+    /// interpolation of vertex values), or `None` when no source reaches it.
+    ///
+    /// # Example
+    /// ```
+    /// use trimetric::{geodesic::exact::ExactSolver, shapes, SurfacePoint};
+    /// let mesh = shapes::plane_grid(4, 4, 1.0, 1.0);
+    /// let mut solver = ExactSolver::new(&mesh)?;
+    /// solver.distances(&[SurfacePoint::Vertex(0)]);
+    /// // The middle of the face between (−0.5, −0.5), (−0.25, −0.5) and (−0.25, −0.25).
+    /// let p = SurfacePoint::Face { face: 0, bary: [1.0 / 3.0; 3] };
+    /// let exact = (1f64 / 6.0).hypot(1.0 / 12.0);
+    /// assert!((solver.distance_at(p).unwrap() - exact).abs() < 1e-12);
+    /// # Ok::<(), trimetric::Error>(())
+    /// ```
+    pub fn distance_at(&self, p: SurfacePoint) -> Option<f64> {
+        self.run.distance_at(&self.surface, p)
+    }
+
+    /// The shortest path from `target` back to its nearest source of the last run: the
+    /// target first, then an [`SurfacePoint::Edge`] point at every edge crossing and a
+    /// [`SurfacePoint::Vertex`] where the path passes through a vertex (a saddle or a
+    /// boundary corner), and the source last. Consecutive points share a face. `None` when
+    /// no source reaches the target.
+    pub fn path(&self, target: SurfacePoint) -> Option<SurfacePath> {
+        self.run.path(&self.surface, target)
+    }
+}
+
+/// The exact distance field from `sources` on `mesh` in one call (see [`ExactSolver`]).
+///
+/// # Errors
+/// As [`ExactSolver::new`].
+///
+/// # Example
+/// ```
+/// use trimetric::{geodesic::exact::exact_distances, shapes, SurfacePoint};
+/// let mesh = shapes::cylinder(1.0, 2.0, 64, 8);
+/// let field = exact_distances(&mesh, &[SurfacePoint::Vertex(0)])?;
+/// assert_eq!(field.unreachable_count(), 0);
+/// # Ok::<(), trimetric::Error>(())
+/// ```
+pub fn exact_distances(mesh: &TriMesh, sources: &[SurfacePoint]) -> Result<DistanceField> {
+    Ok(ExactSolver::new(mesh)?.distances(sources))
+}
