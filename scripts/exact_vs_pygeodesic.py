@@ -4,7 +4,7 @@
 Meshes are written by trimetric itself (the `exact_geodesic` example), read here from the
 binary PLY, and both programs compute the full distance field from one source vertex. Prints,
 per mesh, the largest relative difference between the two fields and the time of each (the
-best of a few runs of trimetric's solver, one run of pygeodesic: both on one core).
+best of three runs of trimetric's solver below 20k vertices, else one; one run of pygeodesic: both on one core).
 
 Setup:  python3 -m venv /work/venv-exact && /work/venv-exact/bin/pip install pygeodesic numpy
 Run:    /work/venv-exact/bin/python scripts/exact_vs_pygeodesic.py [--igea PATH] [--skip-slow]
@@ -64,8 +64,10 @@ def read_binary_ply(path):
 def run_trimetric(binary, mesh_path, source):
     with tempfile.NamedTemporaryFile(suffix=".txt", delete=False) as out:
         out_path = out.name
+    vertices = read_binary_ply(mesh_path)[0].shape[0]
+    runs = "3" if vertices < 20000 else "1"
     result = subprocess.run(
-        [binary, "distances", mesh_path, str(source), out_path, "3"],
+        [binary, "distances", mesh_path, str(source), out_path, runs],
         check=True,
         capture_output=True,
         text=True,

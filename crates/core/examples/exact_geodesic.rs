@@ -18,17 +18,31 @@ use trimetric::{shapes, SurfacePoint};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    match args.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
+    match args
+        .iter()
+        .map(String::as_str)
+        .collect::<Vec<_>>()
+        .as_slice()
+    {
         ["shape", kind, subdivisions, out] => write_shape(kind, subdivisions.parse()?, out),
         ["convert", input, out] => {
             let mesh = io::read(input)?;
-            Ok(io::write(out, &mesh, &VertexAttributes::none(), Encoding::Binary)?)
+            Ok(io::write(
+                out,
+                &mesh,
+                &VertexAttributes::none(),
+                Encoding::Binary,
+            )?)
         }
         ["distances", mesh, source, out] => distances(mesh, source.parse()?, out, 3),
-        ["distances", mesh, source, out, runs] => distances(mesh, source.parse()?, out, runs.parse()?),
-        _ => Err("usage: exact_geodesic shape <icosphere|jittered> <subdivisions> <out.ply> | \
+        ["distances", mesh, source, out, runs] => {
+            distances(mesh, source.parse()?, out, runs.parse()?)
+        }
+        _ => Err(
+            "usage: exact_geodesic shape <icosphere|jittered> <subdivisions> <out.ply> | \
                   convert <in> <out.ply> | distances <mesh> <source> <out.txt> [runs]"
-            .into()),
+                .into(),
+        ),
     }
 }
 
@@ -42,7 +56,12 @@ fn write_shape(kind: &str, subdivisions: u32, out: &str) -> Result<(), Box<dyn s
     Ok(())
 }
 
-fn distances(path: &str, source: u32, out: &str, runs: usize) -> Result<(), Box<dyn std::error::Error>> {
+fn distances(
+    path: &str,
+    source: u32,
+    out: &str,
+    runs: usize,
+) -> Result<(), Box<dyn std::error::Error>> {
     let mesh = io::read(path)?;
     let start = Instant::now();
     let mut solver = ExactSolver::new(&mesh)?;

@@ -33,20 +33,27 @@
 //! window to window.
 //!
 //! # Complexity
-//! Worst case O(n² log n) time and O(n²) windows for n vertices (MMP); on meshes of face
-//! scans and spheres the number of windows stays within a small multiple of the edge count
-//! and the run time grows like n log n to n^1.5. Each window takes 48 bytes; buffers are
+//! Worst case O(n² log n) time and O(n²) windows for n vertices (MMP). The final windows
+//! are the pieces of the exact distance function along the edges, and on real meshes there
+//! are many: every convex vertex (and every saddle's shadow) starts a seam of the distance
+//! field that runs on to the far side, so the count grows like n^1.5 — about 15 windows per
+//! edge on a 10k-vertex icosphere, 33 at 40k, 80 on a 134k-vertex face scan. Work and memory
+//! (48 bytes a window) grow accordingly. The queue is a radix heap (O(1) push); buffers are
 //! reused between runs of the same [`ExactSolver`].
 //!
 //! # Numerical tolerances
-//! All arithmetic is `f64`. Two distances within a relative 1e-12 are a tie, and the window
-//! already on an edge keeps it (no fragmentation by rounding). Windows and window pieces
-//! shorter than 1e-10 of their edge are dropped, and a window within 2e-10 of an edge's end
-//! counts as reaching that vertex. Vertices whose angle sum is within 1e-9 of flat are
-//! treated as possible bends (extra windows that lose every comparison, never a missed
-//! saddle). Sources within 1e-12 (barycentric) of an edge or vertex are snapped onto it.
-//! Together these keep the distances within about 1e-12 relative of the exact polyhedral
-//! distance on well-shaped meshes; sliver triangles only lose what their rounding loses.
+//! All arithmetic is `f64`. Two windows within a relative 1e-14 at a point tie, and the
+//! window already on the edge keeps the point (no fragmentation by rounding, while a window
+//! that is really worse never wins). A window an end vertex of its edge beats everywhere by
+//! a relative 1e-12 is dropped. Windows and window pieces shorter than 1e-10 of their edge
+//! are dropped. A window ending within 1e-5 of its edge's length from a vertex (an end of
+//! its edge, or the apex of the face it enters) offers that vertex the path through its
+//! nearest point: a real path, so never too short, and it closes the hairline gaps between
+//! windows whose sources differ by rounding. Vertices whose angle sum exceeds flat (2π, or π
+//! on a boundary) by more than 1e-9 are pseudo-sources; a thinner shadow changes distances
+//! by less than rounding. Sources within 1e-12 (barycentric) of an edge or vertex are
+//! snapped onto it. Distances agree with Kirsanov's MMP implementation to about 1e-14
+//! relative (see `scripts/exact_vs_pygeodesic.py`).
 //!
 //! # Example
 //! ```
@@ -61,6 +68,7 @@
 
 mod propagate;
 mod query;
+mod queue;
 mod surface;
 mod window;
 
@@ -128,6 +136,8 @@ impl<'a> ExactSolver<'a> {
     /// Like [`Self::distances`], but stops as soon as the distances at all `targets` are
     /// final. Vertices whose distance is not final yet are reported unreachable. Also
     /// returns the fraction of vertices the run reached, a measure of the work saved.
+    /// Afterwards [`Self::distance_at`] and [`Self::path`] are exact for points no farther
+    /// from the sources than the farthest target.
     ///
     /// # Example
     /// ```

@@ -2,11 +2,9 @@
 //! order of their smallest distance, and every edge keeps the lower envelope of the
 //! windows that reached it.
 
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
-
 use crate::surface_point::SurfacePoint;
 
+use super::queue::RadixQueue;
 use super::surface::{opposite_halfedge, Surface};
 use super::window::{split_overlap, State, Window, P2};
 
@@ -42,6 +40,10 @@ pub(super) struct SourceInFace {
     pub source: u32,
 }
 
+/// A window is rejected when an end vertex of its edge, with the path along the edge, beats
+/// it by more than this (relative) everywhere on its interval.
+const DOMINANCE_REL: f64 = 1e-12;
+
 /// What a queue entry asks for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Task {
@@ -49,33 +51,6 @@ enum Task {
     Window(u32),
     /// Expand a saddle or boundary vertex as a pseudo-source.
     Vertex(u32),
-}
-
-/// A queue entry, ordered so that [`BinaryHeap`] pops the smallest key first.
-#[derive(Clone, Copy, Debug)]
-struct Event {
-    key: f64,
-    task: Task,
-}
-
-impl PartialEq for Event {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == Ordering::Equal
-    }
-}
-
-impl Eq for Event {}
-
-impl PartialOrd for Event {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
-impl Ord for Event {
-    fn cmp(&self, other: &Self) -> Ordering {
-        other.key.total_cmp(&self.key)
-    }
 }
 
 /// A part of an edge during an insertion: `owner` is a window id or [`NEW`].
@@ -103,10 +78,10 @@ pub(super) struct Run {
     expanded_at: Vec<f64>,
     touched_edges: Vec<u32>,
     touched_vertices: Vec<u32>,
-    queue: BinaryHeap<Event>,
+    queue: RadixQueue<Task>,
     segments: Vec<Segment>,
-    overlapped: Vec<u32>,
     claimed: Vec<u32>,
+    replacement: Vec<u32>,
 }
 
 impl Run {
@@ -137,18 +112,18 @@ impl Run {
         self.reset();
         self.place_sources(s, sources);
         let mut pops = 0usize;
-        while let Some(event) = self.queue.pop() {
+        while let Some((key, task)) = self.queue.pop() {
             if !targets.is_empty()
                 && pops.is_multiple_of(TARGET_CHECK_INTERVAL)
-                && self.targets_final(s, targets, event.key)
+                && self.targets_final(s, targets, key)
             {
-                self.queue.push(event);
-                return event.key;
+                self.queue.push(key, task);
+                return key;
             }
             pops += 1;
-            match event.task {
-                Task::Window(id) => self.pop_window(s, id, event.key),
-                Task::Vertex(v) => self.pop_vertex(s, v, event.key),
+            match task {
+                Task::Window(id) => self.pop_window(s, id),
+                Task::Vertex(v) => self.pop_vertex(s, v, key),
             }
         }
         f64::INFINITY
@@ -214,20 +189,18 @@ impl Run {
         }
     }
 
-    /// Propagates a window popped from the queue, unless it is stale.
-    fn pop_window(&mut self, s: &Surface, id: u32, key: f64) {
+    /// Propagates a window popped from the queue, unless it died or became useless. A window
+    /// trimmed since it was queued keeps its old key, a lower bound, which is all the order
+    /// and the early stop need.
+    fn pop_window(&mut self, s: &Surface, id: u32) {
         let w = self.windows[id as usize];
         if w.state != State::Queued {
             return;
         }
-        // Trimming only raises a window's minimum: re-queue with the true key.
-        let current = w.min_distance();
-        if current > key {
-            self.push(current, Task::Window(id));
-            return;
-        }
         self.windows[id as usize].state = State::Done;
-        self.propagate(s, &w);
+        if !self.dominated_by_ends(s, &w) {
+            self.propagate(s, &w);
+        }
     }
 
     /// Expands a saddle or boundary vertex, unless a better distance has been queued since.
@@ -303,51 +276,51 @@ impl Run {
         self.insert(s, child);
     }
 
+    /// True when a path to an end vertex of `w`'s edge and on along the edge beats `w` at every
+    /// point of its interval: then nothing beyond the window needs it. The distance of
+    /// `w` minus that of the path via the first vertex decreases along the edge, the one via
+    /// the second vertex increases, so checking the far end of the interval suffices.
+    fn dominated_by_ends(&self, s: &Surface, w: &Window) -> bool {
+        let len = s.edge_len[w.edge as usize];
+        let [a, b] = s.conn.edge_vertices(w.edge);
+        let via_a = self.distance[a as usize] + w.hi;
+        let via_b = self.distance[b as usize] + (len - w.lo);
+        w.distance(w.hi) > via_a * (1.0 + DOMINANCE_REL)
+            || w.distance(w.lo) > via_b * (1.0 + DOMINANCE_REL)
+    }
+
     /// Inserts `new` into its edge, keeping at every point the window with the smallest
     /// distance. Surviving pieces of `new` are queued and update the vertices they reach.
     fn insert(&mut self, s: &Surface, new: Window) {
         let e = new.edge as usize;
         let min_len = MIN_WINDOW_REL * s.edge_len[e];
-        if new.hi - new.lo < min_len {
+        if new.hi - new.lo < min_len || self.dominated_by_ends(s, &new) {
             return;
         }
         let mut list = std::mem::take(&mut self.edge_windows[e]);
         if list.is_empty() {
             self.touched_edges.push(new.edge);
         }
-        self.split_edge(&list, &new);
+        // The windows overlapping `new` (the list is sorted and disjoint).
+        let start = list.partition_point(|&id| self.windows[id as usize].hi <= new.lo);
+        let end =
+            start + list[start..].partition_point(|&id| self.windows[id as usize].lo < new.hi);
+        self.split_edge(&list[start..end], &new);
         self.merge_segments(min_len);
         if self.segments.iter().any(|seg| seg.owner == NEW) {
-            self.rebuild_edge(s, &mut list, &new);
+            self.rebuild_range(s, &list[start..end], &new);
+            list.splice(start..end, self.replacement.drain(..));
         }
         self.edge_windows[e] = list;
     }
 
-    /// Fills `segments` with the partition of the edge between the windows of `list` and
-    /// `new`, in order.
+    /// Fills `segments` with the partition between `new` and the windows of `list` (those of
+    /// its edge that overlap it), in order.
     fn split_edge(&mut self, list: &[u32], new: &Window) {
         self.segments.clear();
-        self.overlapped.clear();
         let mut cursor = new.lo;
         for &id in list {
             let w = self.windows[id as usize];
-            if w.lo >= new.hi && cursor < new.hi {
-                self.segments.push(Segment {
-                    owner: NEW,
-                    lo: cursor,
-                    hi: new.hi,
-                });
-                cursor = new.hi;
-            }
-            if w.hi <= new.lo || w.lo >= new.hi {
-                self.segments.push(Segment {
-                    owner: id,
-                    lo: w.lo,
-                    hi: w.hi,
-                });
-                continue;
-            }
-            self.overlapped.push(id);
             if w.lo > cursor {
                 self.segments.push(Segment {
                     owner: NEW,
@@ -409,10 +382,11 @@ impl Run {
         self.segments.truncate(kept);
     }
 
-    /// Rewrites the edge's window list from `segments`: old windows are trimmed (or split,
-    /// or killed), pieces of `new` become windows of their own.
-    fn rebuild_edge(&mut self, s: &Surface, list: &mut Vec<u32>, new: &Window) {
-        list.clear();
+    /// Fills `replacement` with the windows replacing `list` (the overlapped part of an
+    /// edge) according to `segments`: old windows are trimmed (or split, or killed), pieces of
+    /// `new` become windows of their own.
+    fn rebuild_range(&mut self, s: &Surface, list: &[u32], new: &Window) {
+        self.replacement.clear();
         self.claimed.clear();
         for i in 0..self.segments.len() {
             let seg = self.segments[i];
@@ -443,9 +417,9 @@ impl Run {
                 (w.lo, w.hi) = (seg.lo, seg.hi);
                 seg.owner
             };
-            list.push(id);
+            self.replacement.push(id);
         }
-        for &id in &self.overlapped {
+        for &id in list {
             if !self.claimed.contains(&id) {
                 self.windows[id as usize].state = State::Dead;
             }
@@ -499,7 +473,7 @@ impl Run {
     }
 
     fn push(&mut self, key: f64, task: Task) {
-        self.queue.push(Event { key, task });
+        self.queue.push(key, task);
     }
 }
 
