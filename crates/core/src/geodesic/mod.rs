@@ -14,6 +14,7 @@
 
 pub mod directions;
 pub mod edge;
+pub mod exact;
 pub mod refine;
 mod solve;
 pub mod trace;
