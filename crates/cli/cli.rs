@@ -145,4 +145,6 @@ pub enum GeodesicMethod {
     Directions,
     /// Shortest paths through Steiner points on the edges (the paper's refinement baseline).
     Refine,
+    /// The exact polyhedral distance (window propagation).
+    Exact,
 }

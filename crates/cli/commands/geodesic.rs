@@ -144,6 +144,7 @@ fn method(args: &GeodesicArgs) -> Method {
             rings: args.rings,
             directions_per_edge: args.directions,
         }),
+        GeodesicMethod::Exact => Method::Exact,
         GeodesicMethod::Refine => Method::Refine {
             steiner: args.steiner,
         },

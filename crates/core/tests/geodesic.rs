@@ -352,3 +352,28 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn on_real_face_scans_directions_stay_within_a_percent_of_exact() {
+    let Some(dir) = crate::common::shared_data() else {
+        return;
+    };
+    for (file, source) in [
+        ("faces/facefuns_f26.ply", 100u32),
+        ("faces/stfaces_neutral.ply", 1000),
+    ] {
+        let mesh = trimetric::io::read(dir.join(file)).unwrap();
+        let src = [SurfacePoint::Vertex(source)];
+        let exact = trimetric::geodesic::exact::exact_distances(&mesh, &src).unwrap();
+        let approx = directions(&mesh, 2).distances(&src);
+        let truth: Vec<f64> = exact.as_slice().to_vec();
+        let (mean, _) = relative_errors(&approx, &truth, 5.0 * mesh.mean_edge_length());
+        assert!(mean < 0.01, "{file}: mean {mean}");
+        let edge_field = edge::dijkstra(&mesh, &EdgeGraph::new(&mesh), &src);
+        let (edge_mean, _) = relative_errors(&edge_field, &truth, 5.0 * mesh.mean_edge_length());
+        assert!(
+            mean < edge_mean / 5.0,
+            "{file}: directions {mean} vs edge {edge_mean}"
+        );
+    }
+}

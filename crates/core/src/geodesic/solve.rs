@@ -3,6 +3,7 @@
 use crate::error::Result;
 use crate::geodesic::directions::{DirectionOptions, DirectionSolver};
 use crate::geodesic::edge::{self, EdgeGraph};
+use crate::geodesic::exact::ExactSolver;
 use crate::geodesic::refine::SteinerGraph;
 use crate::geodesic::{DistanceField, SurfacePath};
 use crate::mesh::TriMesh;
@@ -15,6 +16,9 @@ pub enum Method {
     Edge,
     /// The paper's large sets of admissible directions (§2.2).
     Directions(DirectionOptions),
+    /// The exact polyhedral distance by window propagation ([`crate::geodesic::exact`]); paths
+    /// are exact geodesics across faces.
+    Exact,
     /// The paper's global refinement baseline: shortest paths through `steiner` extra
     /// points per edge, joined across every face ([`crate::geodesic::refine`]).
     Refine {
@@ -24,12 +28,13 @@ pub enum Method {
 }
 
 impl Method {
-    /// A short name for reports (`edge`, `directions`, `refine`).
+    /// A short name for reports (`edge`, `directions`, `refine`, `exact`).
     pub fn name(&self) -> &'static str {
         match self {
             Method::Edge => "edge",
             Method::Directions(_) => "directions",
             Method::Refine { .. } => "refine",
+            Method::Exact => "exact",
         }
     }
 }
@@ -76,6 +81,7 @@ pub fn solve(
     check_points(mesh, targets, "target")?;
     let graph = EdgeGraph::new(mesh);
     let result = match *method {
+        Method::Exact => exact_geodesics(mesh, sources, targets)?,
         Method::Edge => edge_geodesics(mesh, &graph, sources, targets),
         Method::Directions(options) => direction_geodesics(mesh, &graph, options, sources, targets),
         Method::Refine { steiner } => refine_geodesics(mesh, steiner, sources, targets),
@@ -246,6 +252,27 @@ fn search_region(
         .iter()
         .map(|&q| nearest(q, &source_pos) + nearest(q, &target_pos) <= bound + slack)
         .collect()
+}
+
+fn exact_geodesics(
+    mesh: &TriMesh,
+    sources: &[SurfacePoint],
+    targets: &[SurfacePoint],
+) -> Result<Geodesics> {
+    let mut solver = ExactSolver::new(mesh)?;
+    let (field, touched) = if targets.is_empty() {
+        (solver.distances(sources), None)
+    } else {
+        let (field, fraction) = solver.distances_until(sources, targets);
+        (field, Some(fraction))
+    };
+    let paths = targets.iter().map(|&t| solver.path(t)).collect();
+    let mut g = finish(mesh, field, paths, sources, targets);
+    g.target_distances = targets.iter().map(|&t| solver.distance_at(t)).collect();
+    if let Some(f) = touched {
+        g.touched_fraction = f;
+    }
+    Ok(g)
 }
 
 fn refine_geodesics(
