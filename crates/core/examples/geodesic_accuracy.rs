@@ -77,7 +77,22 @@ fn report(name: &str, mesh: &TriMesh, truth: &[f64]) {
     }
 }
 
+/// Edge and direction errors against the exact solution on a real scan (no analytic truth).
+fn report_scan(path: &str, source: u32) {
+    let Ok(mesh) = trimetric::io::read(path) else {
+        println!("{path}: not found, skipped");
+        return;
+    };
+    let t = Instant::now();
+    let exact = trimetric::geodesic::exact::exact_distances(&mesh, &[SurfacePoint::Vertex(source)])
+        .unwrap();
+    println!("{path}: exact field {:.3}s", t.elapsed().as_secs_f64());
+    report(path.rsplit('/').next().unwrap(), &mesh, exact.as_slice());
+}
+
 fn main() {
+    report_scan("../shared/data/faces/facefuns_f26.ply", 100);
+    report_scan("../shared/data/faces/stfaces_neutral.ply", 1000);
     for s in [5, 6] {
         let mesh = shapes::icosphere(1.0, s);
         let p0 = mesh.position(0);
