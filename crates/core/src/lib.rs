@@ -33,6 +33,7 @@ pub mod error;
 pub mod geodesic;
 pub mod geometry;
 pub mod io;
+pub mod laplacian;
 pub mod math;
 pub mod mesh;
 pub mod repair;
