@@ -238,6 +238,11 @@ impl GradientOperator {
         }
     }
 
+    /// The triangles the operator was built for (the mesh's faces).
+    pub fn faces(&self) -> &[[u32; 3]] {
+        &self.faces
+    }
+
     /// Number of vertices the operator maps from (and divergence maps to).
     pub fn vertex_count(&self) -> usize {
         self.vertex_offsets.len() - 1

@@ -12,6 +12,8 @@
 //! Vertices that no path reaches (other components) have no distance: [`DistanceField::get`]
 //! returns `None` for them, never a huge number.
 
+pub mod heat;
+
 use crate::mesh::TriMesh;
 use crate::surface_point::SurfacePoint;
 

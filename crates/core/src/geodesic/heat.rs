@@ -1,0 +1,657 @@
+//! The heat method for geodesic distance (Crane, Weischedel, Wardetzky, *Geodesics in heat*,
+//! ACM TOG 2013; *The heat method for distance computation*, CACM 2017).
+//!
+//! Three steps per query, with the operators of [`crate::laplacian`] (`L` the positive
+//! semi-definite cotangent stiffness matrix, `M` the lumped mass matrix):
+//! 1. diffuse a unit of heat from each source for a short time `t`, one backward Euler step:
+//!    `(M + t L) u = δ`;
+//! 2. normalise the heat gradient per face, `X = −∇u / |∇u|` (unit vectors pointing away from
+//!    the sources);
+//! 3. find the function whose gradient best matches `X`, the Poisson problem
+//!    `L φ = −div X`, and shift it so the sources are at distance 0.
+//!
+//! [`HeatSolver::new`] factors both matrices once with faer's sparse Cholesky (one symbolic
+//! analysis shared by all of them, since they have the same sparsity pattern), so every query
+//! costs only triangular solves and two sparse operator applications.
+//!
+//! # Design decisions
+//! - **Time step**: `t = time_factor · h²` with `h` the mean edge length (Crane et al.'s
+//!   choice for `time_factor = 1`). Smaller `t` follows the geodesic distance more closely
+//!   in the limit but amplifies mesh irregularity; larger `t` smooths (the result tends to a
+//!   smoothed distance). With `t ∝ h²` the error does not shrink to zero under refinement; on
+//!   regular meshes it decreases slowly (see the tests for measured numbers).
+//! - **Boundaries** ([`Boundary`]): Neumann (zero flux, natural for `(M + tL)`) makes level
+//!   sets meet the boundary at right angles; Dirichlet (`u = 0` on the boundary, boundary
+//!   vertices absorb heat) makes them parallel to it; the mean of both heat flows, Crane et
+//!   al.'s recommendation, is the default and is the most accurate on flat patches. Sources
+//!   on the boundary lose their heat under Dirichlet conditions: in [`Boundary::Dirichlet`]
+//!   mode a component whose every source lies on the boundary falls back to the Neumann heat.
+//! - **Poisson problem**: `L` is singular, with the constants of each component in its
+//!   kernel. We *pin* one vertex per component (its row and column become the identity,
+//!   `φ = 0` there). This is exact, not a regularisation: the right-hand side `−div X` sums
+//!   to zero over each component (the divergence is the adjoint of a gradient that kills
+//!   constants), so the pinned system has the true solution up to the per-component constant,
+//!   which the final shift removes. A shift `L + εM` would bias the result and worsen the
+//!   conditioning.
+//! - **Vertices without geometry** (used by no face, or only by faces whose corners
+//!   coincide) get identity rows too and are reported unreachable, as are vertices in
+//!   components that contain no source.
+//! - **Topology**: the operators need no orientation and no twins, but the method is only
+//!   defined on manifolds: non-manifold edges and vertices are rejected (see
+//!   [`crate::repair`]). Boundaries, holes, several components and slivers (see the
+//!   regularisation in [`crate::laplacian`]) are fine.
+//!
+//! The heat decays roughly geometrically per edge ring, so on meshes with many thousands of
+//! rings between a source and the far side, `u` can underflow; the distance is then computed
+//! from the components' remaining non-zero heat only. This is not an issue at face-scan sizes.
+
+use faer::prelude::Solve;
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::{Argsort, Pair, SparseColMat, SymbolicSparseColMat, Triplet};
+use faer::{ColMut, Side};
+use rayon::prelude::*;
+
+use crate::error::{Error, Result};
+use crate::geodesic::DistanceField;
+use crate::laplacian::{corner_cotangents, laplacian_triplets, lumped_mass, GradientOperator};
+use crate::math::Vec3;
+use crate::mesh::{Connectivity, TriMesh, INVALID};
+use crate::surface_point::SurfacePoint;
+
+/// Boundary condition of the heat flow (step 1) on meshes with boundary.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Boundary {
+    /// Zero heat flux across the boundary: level sets meet it at right angles.
+    Neumann,
+    /// Zero heat on the boundary: level sets run parallel to it.
+    Dirichlet,
+    /// The mean of the Neumann and Dirichlet heat (Crane et al. 2013, §3.2.2): the best of
+    /// both on flat and curved patches.
+    #[default]
+    Average,
+}
+
+/// Parameters of the heat method.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct HeatOptions {
+    /// Diffusion time in units of the squared mean edge length: `t = time_factor · h²`.
+    /// Default 1 (Crane et al. 2013). Must be positive and finite.
+    pub time_factor: f64,
+    /// Boundary condition of the heat flow; ignored on closed meshes.
+    pub boundary: Boundary,
+}
+
+impl Default for HeatOptions {
+    fn default() -> Self {
+        HeatOptions {
+            time_factor: 1.0,
+            boundary: Boundary::Average,
+        }
+    }
+}
+
+/// Heat-method distances from any set of sources, with the factorisations computed once.
+///
+/// Building the solver costs a sparse Cholesky analysis and two or three numeric
+/// factorisations; each [`HeatSolver::distances`] query costs three to four triangular solve
+/// pairs plus a gradient and a divergence. The solver is `Send + Sync`: queries can run in
+/// parallel.
+///
+/// # Example
+/// ```
+/// use trimetric::geodesic::heat::{HeatOptions, HeatSolver};
+/// use trimetric::SurfacePoint;
+/// let sphere = trimetric::shapes::icosphere(1.0, 4);
+/// let solver = HeatSolver::new(&sphere, HeatOptions::default()).unwrap();
+/// let field = solver.distances(&[SurfacePoint::Vertex(0)]);
+/// // The vertex nearest the antipode of vertex 0 is half a great circle away.
+/// let antipode = (0..sphere.vertex_count() as u32)
+///     .min_by(|&a, &b| {
+///         let gap = |v: u32| (sphere.position(v) + sphere.position(0)).norm();
+///         gap(a).total_cmp(&gap(b))
+///     })
+///     .unwrap();
+/// assert!((field.get(antipode).unwrap() / std::f64::consts::PI - 1.0).abs() < 0.02);
+/// ```
+#[derive(Debug)]
+pub struct HeatSolver {
+    operator: GradientOperator,
+    edge_vertices: Vec<[u32; 2]>,
+    /// Component of each vertex, [`INVALID`] for vertices without geometry.
+    vertex_component: Vec<u32>,
+    component_count: usize,
+    /// Vertices on a boundary edge (all false on closed meshes).
+    on_boundary: Vec<bool>,
+    /// The vertex per component where `φ = 0` in the Poisson solve.
+    pins: Vec<u32>,
+    neumann: Llt<usize, f64>,
+    /// Present iff the options ask for Dirichlet heat and the mesh has a boundary.
+    dirichlet: Option<Llt<usize, f64>>,
+    poisson: Llt<usize, f64>,
+    boundary: Boundary,
+    time: f64,
+}
+
+/// Heat impulse of one source: up to three vertices with their share of one unit of heat.
+type Impulse = [(u32, f64); 3];
+
+impl HeatSolver {
+    /// Builds the operators and factors `M + t L` (Neumann, and Dirichlet when asked for and
+    /// the mesh has a boundary) and the pinned `L`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] for a mesh without faces, non-finite coordinates, a
+    /// non-positive or non-finite `time_factor`, or a failed factorisation;
+    /// [`Error::Topology`] for non-manifold edges or vertices.
+    pub fn new(mesh: &TriMesh, options: HeatOptions) -> Result<Self> {
+        check_input(mesh, options)?;
+        let conn = mesh.connectivity();
+        let n = mesh.vertex_count();
+        let h = mesh.mean_edge_length();
+        let time = options.time_factor * h * h;
+        let pattern = Pattern::new(n, laplacian_triplets(mesh, &corner_cotangents(mesh)))?;
+        let without_geometry: Vec<bool> = pattern.stiffness_diagonal().map(|d| d <= 0.0).collect();
+        let (vertex_component, component_count) = vertex_components(conn, &without_geometry);
+        let pins = first_vertex_per_component(&vertex_component, component_count);
+        let on_boundary: Vec<bool> = (0..n as u32)
+            .into_par_iter()
+            .map(|v| conn.is_boundary_vertex(v))
+            .collect();
+        let mass = lumped_mass(mesh);
+
+        let neumann = pattern.factor(time, &mass, &without_geometry)?;
+        let wants_dirichlet = options.boundary != Boundary::Neumann;
+        let dirichlet = if wants_dirichlet && on_boundary.contains(&true) {
+            let absorbing = or(&without_geometry, &on_boundary);
+            Some(pattern.factor(time, &mass, &absorbing)?)
+        } else {
+            None
+        };
+        let mut pinned = without_geometry;
+        for &p in &pins {
+            pinned[p as usize] = true;
+        }
+        let poisson = pattern.factor(1.0, &vec![0.0; n], &pinned)?;
+        let edge_vertices = (0..conn.edge_count() as u32)
+            .map(|e| conn.edge_vertices(e))
+            .collect();
+        Ok(HeatSolver {
+            operator: GradientOperator::new(mesh),
+            edge_vertices,
+            vertex_component,
+            component_count,
+            on_boundary,
+            pins,
+            neumann,
+            dirichlet,
+            poisson,
+            boundary: options.boundary,
+            time,
+        })
+    }
+
+    /// The diffusion time `t` (length²).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Number of vertices of the mesh the solver was built for.
+    pub fn vertex_count(&self) -> usize {
+        self.operator.vertex_count()
+    }
+
+    /// Approximate geodesic distance from the nearest of `sources` at every vertex.
+    ///
+    /// Sources may be vertices, edge points or face points: a point gets one unit of heat,
+    /// split over its edge's or face's vertices by its (barycentric) coordinates. The result
+    /// is shifted so that the smallest distance at a source is 0 in every component with a
+    /// source, and negative values (possible near the sources) are clamped to 0. Vertices in
+    /// components without a source are unreachable (`f64::INFINITY`); so are all vertices
+    /// when `sources` is empty.
+    ///
+    /// # Panics
+    /// If a source names a vertex, edge or face the mesh does not have.
+    pub fn distances(&self, sources: &[SurfacePoint]) -> DistanceField {
+        let impulses: Vec<Impulse> = sources.iter().map(|&s| self.impulse(s)).collect();
+        let heat = self.diffuse(self.heat_vector(&impulses));
+        let potential = self.integrate(&self.unit_direction_field(&heat));
+        DistanceField::new(self.shift_to_sources(potential, &impulses))
+    }
+
+    /// The vertices and heat shares of one source.
+    fn impulse(&self, source: SurfacePoint) -> Impulse {
+        let n = self.vertex_count();
+        match source {
+            SurfacePoint::Vertex(v) => {
+                assert!((v as usize) < n, "source vertex {v} of {n}");
+                [(v, 1.0), (v, 0.0), (v, 0.0)]
+            }
+            SurfacePoint::Edge { edge, t } => {
+                let count = self.edge_vertices.len();
+                assert!((edge as usize) < count, "source edge {edge} of {count}");
+                let [a, b] = self.edge_vertices[edge as usize];
+                [(a, 1.0 - t), (b, t), (a, 0.0)]
+            }
+            SurfacePoint::Face { face, bary } => {
+                let faces = self.operator.faces();
+                assert!(
+                    (face as usize) < faces.len(),
+                    "source face {face} of {}",
+                    faces.len()
+                );
+                let [a, b, c] = faces[face as usize];
+                [(a, bary[0]), (b, bary[1]), (c, bary[2])]
+            }
+        }
+    }
+
+    /// The right-hand side `δ` of the heat flow: the sources' heat summed per vertex (none on
+    /// vertices without geometry, whose rows are the identity).
+    fn heat_vector(&self, impulses: &[Impulse]) -> Vec<f64> {
+        let mut delta = vec![0.0; self.vertex_count()];
+        for &(v, w) in impulses.iter().flatten() {
+            if self.vertex_component[v as usize] != INVALID {
+                delta[v as usize] += w;
+            }
+        }
+        delta
+    }
+
+    /// Step 1: the heat `u` after time `t` under the configured boundary condition.
+    fn diffuse(&self, delta: Vec<f64>) -> Vec<f64> {
+        let Some(dirichlet) = &self.dirichlet else {
+            return solve(&self.neumann, delta);
+        };
+        let mut absorbed = delta.clone();
+        for (d, _) in absorbed
+            .iter_mut()
+            .zip(&self.on_boundary)
+            .filter(|(_, &b)| b)
+        {
+            *d = 0.0;
+        }
+        let cold_components = self.components_without_heat(&absorbed);
+        let mut heat = solve(dirichlet, absorbed);
+        match self.boundary {
+            Boundary::Average => {
+                let neumann = solve(&self.neumann, delta);
+                heat.par_iter_mut()
+                    .zip(&neumann)
+                    .for_each(|(d, n)| *d = 0.5 * (*d + n));
+            }
+            Boundary::Dirichlet if cold_components.contains(&true) => {
+                let neumann = solve(&self.neumann, delta);
+                for (v, u) in heat.iter_mut().enumerate() {
+                    let c = self.vertex_component[v];
+                    if c != INVALID && cold_components[c as usize] {
+                        *u = neumann[v];
+                    }
+                }
+            }
+            _ => {}
+        }
+        heat
+    }
+
+    /// Per component: true when `delta` puts no heat into it.
+    fn components_without_heat(&self, delta: &[f64]) -> Vec<bool> {
+        let mut cold = vec![true; self.component_count];
+        for (v, _) in delta.iter().enumerate().filter(|(_, &d)| d != 0.0) {
+            cold[self.vertex_component[v] as usize] = false;
+        }
+        cold
+    }
+
+    /// Step 2: `X = −∇u / |∇u|` per face (zero where the heat gradient vanishes).
+    fn unit_direction_field(&self, heat: &[f64]) -> Vec<Vec3> {
+        let mut field = vec![Vec3::ZERO; self.operator.face_count()];
+        self.operator.gradient(heat, &mut field);
+        field.par_iter_mut().for_each(|x| {
+            *x = x.normalized().map_or(Vec3::ZERO, |unit| -unit);
+        });
+        field
+    }
+
+    /// Step 3: `φ` with `L φ = −div X`, `φ = 0` at the pins.
+    fn integrate(&self, field: &[Vec3]) -> Vec<f64> {
+        let mut rhs = vec![0.0; self.vertex_count()];
+        self.operator.divergence(field, &mut rhs);
+        rhs.par_iter_mut()
+            .zip(&self.vertex_component)
+            .for_each(|(r, &c)| *r = if c == INVALID { 0.0 } else { -*r });
+        for &p in &self.pins {
+            rhs[p as usize] = 0.0;
+        }
+        solve(&self.poisson, rhs)
+    }
+
+    /// Shifts `φ` per component so the nearest source is at 0; clamps negatives; marks
+    /// vertices without a source in their component unreachable.
+    fn shift_to_sources(&self, mut potential: Vec<f64>, impulses: &[Impulse]) -> Vec<f64> {
+        let mut offset = vec![f64::INFINITY; self.component_count];
+        for impulse in impulses {
+            let c = self.vertex_component[impulse[0].0 as usize];
+            if c != INVALID {
+                let at_source: f64 = impulse
+                    .iter()
+                    .map(|&(v, w)| w * potential[v as usize])
+                    .sum();
+                offset[c as usize] = offset[c as usize].min(at_source);
+            }
+        }
+        potential
+            .par_iter_mut()
+            .zip(&self.vertex_component)
+            .for_each(|(phi, &c)| {
+                let shift = if c == INVALID {
+                    f64::INFINITY
+                } else {
+                    offset[c as usize]
+                };
+                *phi = if shift.is_finite() {
+                    (*phi - shift).max(0.0)
+                } else {
+                    f64::INFINITY
+                };
+            });
+        potential
+    }
+}
+
+/// One-shot heat-method distances: [`HeatSolver::new`] followed by
+/// [`HeatSolver::distances`]. Build the solver yourself to answer several queries.
+///
+/// # Example
+/// ```
+/// use trimetric::geodesic::heat::{heat_distances, HeatOptions};
+/// let plane = trimetric::shapes::plane_grid(40, 40, 2.0, 2.0);
+/// let centre = 20 + 20 * 41;
+/// let field = heat_distances(&plane, &[trimetric::SurfacePoint::Vertex(centre)], HeatOptions::default())
+///     .unwrap();
+/// // The corner (−1, −1) is √2 away from the centre.
+/// assert!((field.get(0).unwrap() - 2f64.sqrt()).abs() < 0.03);
+/// ```
+///
+/// # Errors
+/// As [`HeatSolver::new`].
+pub fn heat_distances(
+    mesh: &TriMesh,
+    sources: &[SurfacePoint],
+    options: HeatOptions,
+) -> Result<DistanceField> {
+    Ok(HeatSolver::new(mesh, options)?.distances(sources))
+}
+
+/// Rejects what the heat method cannot handle, naming the first offending element.
+fn check_input(mesh: &TriMesh, options: HeatOptions) -> Result<()> {
+    if !(options.time_factor > 0.0 && options.time_factor.is_finite()) {
+        return Err(Error::InvalidInput(format!(
+            "heat method: time_factor must be positive and finite, got {}",
+            options.time_factor
+        )));
+    }
+    if mesh.face_count() == 0 {
+        return Err(Error::InvalidInput(
+            "heat method: the mesh has no faces".into(),
+        ));
+    }
+    if let Some(v) = mesh.positions().iter().position(|p| !p.is_finite()) {
+        return Err(Error::InvalidInput(format!(
+            "heat method: vertex {v} has non-finite coordinates"
+        )));
+    }
+    let conn = mesh.connectivity();
+    if let Some(e) = (0..conn.edge_count() as u32).find(|&e| conn.edge_face_count(e) > 2) {
+        let [a, b] = conn.edge_vertices(e);
+        return Err(Error::Topology(format!(
+            "heat method needs a manifold mesh: edge {a}-{b} is shared by {} faces \
+             (trimetric::repair can split it)",
+            conn.edge_face_count(e)
+        )));
+    }
+    if let Some(v) = (0..mesh.vertex_count() as u32)
+        .into_par_iter()
+        .find_first(|&v| conn.fan_count(v) > 1)
+    {
+        return Err(Error::Topology(format!(
+            "heat method needs a manifold mesh: the faces at vertex {v} form {} separate fans \
+             (a bow-tie vertex or inconsistently oriented faces; trimetric::repair fixes both)",
+            conn.fan_count(v)
+        )));
+    }
+    Ok(())
+}
+
+/// Component of each vertex (that of its faces), [`INVALID`] where `excluded`; and the number
+/// of components.
+fn vertex_components(conn: &Connectivity, excluded: &[bool]) -> (Vec<u32>, usize) {
+    let components = conn.components();
+    let labels = (0..conn.vertex_count() as u32)
+        .map(|v| match conn.outgoing(v).first() {
+            Some(&h) if !excluded[v as usize] => components.face_component[conn.face(h) as usize],
+            _ => INVALID,
+        })
+        .collect();
+    (labels, components.count())
+}
+
+/// The lowest-numbered vertex of each component that has one.
+fn first_vertex_per_component(vertex_component: &[u32], count: usize) -> Vec<u32> {
+    let mut first = vec![INVALID; count];
+    for (v, &c) in vertex_component.iter().enumerate().rev() {
+        if c != INVALID {
+            first[c as usize] = v as u32;
+        }
+    }
+    first.retain(|&v| v != INVALID);
+    first
+}
+
+fn or(a: &[bool], b: &[bool]) -> Vec<bool> {
+    a.iter().zip(b).map(|(x, y)| *x || *y).collect()
+}
+
+/// Solves `A x = b` in place with a Cholesky factor of `A`.
+fn solve(factor: &Llt<usize, f64>, mut b: Vec<f64>) -> Vec<f64> {
+    factor.solve_in_place(ColMut::from_slice_mut(&mut b));
+    b
+}
+
+/// The sparsity pattern shared by every matrix of the method: the face blocks of `L`
+/// followed by one diagonal entry per vertex, analysed once for Cholesky.
+struct Pattern {
+    stiffness: Vec<Triplet<usize, usize, f64>>,
+    structure: SymbolicSparseColMat<usize>,
+    order: Argsort<usize>,
+    analysis: SymbolicLlt<usize>,
+}
+
+impl Pattern {
+    fn new(n: usize, stiffness: Vec<Triplet<usize, usize, f64>>) -> Result<Self> {
+        let indices: Vec<Pair<usize, usize>> = stiffness
+            .iter()
+            .map(|t| Pair {
+                row: t.row,
+                col: t.col,
+            })
+            .chain((0..n).map(|v| Pair { row: v, col: v }))
+            .collect();
+        let (structure, order) = SymbolicSparseColMat::try_new_from_indices(n, n, &indices)
+            .map_err(|e| factorisation_error("building the sparsity pattern", e))?;
+        let analysis = SymbolicLlt::try_new(structure.as_ref(), Side::Lower)
+            .map_err(|e| factorisation_error("the symbolic Cholesky analysis", e))?;
+        Ok(Pattern {
+            stiffness,
+            structure,
+            order,
+            analysis,
+        })
+    }
+
+    /// The diagonal of `L` per vertex.
+    fn stiffness_diagonal(&self) -> impl Iterator<Item = f64> {
+        let mut diagonal = vec![0.0; self.structure.nrows()];
+        for t in self.stiffness.iter().filter(|t| t.row == t.col) {
+            diagonal[t.row] += t.val;
+        }
+        diagonal.into_iter()
+    }
+
+    /// Factors `scale · L + diag(diagonal)` with the rows and columns of `fixed` vertices
+    /// replaced by those of the identity.
+    fn factor(&self, scale: f64, diagonal: &[f64], fixed: &[bool]) -> Result<Llt<usize, f64>> {
+        let values: Vec<f64> = self
+            .stiffness
+            .iter()
+            .map(|t| {
+                if fixed[t.row] || fixed[t.col] {
+                    0.0
+                } else {
+                    scale * t.val
+                }
+            })
+            .chain(
+                diagonal
+                    .iter()
+                    .zip(fixed)
+                    .map(|(&d, &f)| if f { 1.0 } else { d }),
+            )
+            .collect();
+        let matrix = SparseColMat::new_from_argsort(self.structure.clone(), &self.order, &values)
+            .map_err(|e| factorisation_error("assembling a matrix", e))?;
+        Llt::try_new_with_symbolic(self.analysis.clone(), matrix.as_ref(), Side::Lower)
+            .map_err(|e| factorisation_error("the Cholesky factorisation", e))
+    }
+}
+
+fn factorisation_error(step: &str, e: impl std::fmt::Debug) -> Error {
+    Error::InvalidInput(format!("heat method: {step} failed: {e:?}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes;
+
+    /// Mean and max of `|d − d*| / d*` over vertices at least `min_distance` from the source
+    /// (relative errors right next to a source say little), and the max absolute error.
+    struct Errors {
+        mean_relative: f64,
+        max_relative: f64,
+        max_absolute: f64,
+    }
+
+    fn errors(field: &DistanceField, truth: impl Fn(u32) -> f64, min_distance: f64) -> Errors {
+        let (mut sum, mut count, mut max_relative, mut max_absolute) = (0.0, 0, 0.0f64, 0.0f64);
+        for (v, &d) in field.as_slice().iter().enumerate() {
+            let exact = truth(v as u32);
+            max_absolute = max_absolute.max((d - exact).abs());
+            if exact >= min_distance {
+                let relative = (d - exact).abs() / exact;
+                sum += relative;
+                count += 1;
+                max_relative = max_relative.max(relative);
+            }
+        }
+        Errors {
+            mean_relative: sum / count as f64,
+            max_relative,
+            max_absolute,
+        }
+    }
+
+    fn great_circle(mesh: &TriMesh, radius: f64, from: Vec3) -> impl Fn(u32) -> f64 + '_ {
+        move |v| {
+            let p = mesh.position(v);
+            radius * p.cross(from).norm().atan2(p.dot(from))
+        }
+    }
+
+    fn from_vertex(v: u32) -> [SurfacePoint; 1] {
+        [SurfacePoint::Vertex(v)]
+    }
+
+    fn sphere_errors(subdivisions: u32) -> Errors {
+        let mesh = shapes::icosphere(1.0, subdivisions);
+        let field = heat_distances(&mesh, &from_vertex(0), HeatOptions::default()).unwrap();
+        let h = mesh.mean_edge_length();
+        errors(&field, great_circle(&mesh, 1.0, mesh.position(0)), 5.0 * h)
+    }
+
+    fn report(name: &str, e: &Errors) {
+        eprintln!(
+            "{name}: mean relative {:.4}, max relative {:.4}, max absolute {:.4}",
+            e.mean_relative, e.max_relative, e.max_absolute
+        );
+    }
+
+    fn plane_errors(boundary: Boundary, source: u32) -> Errors {
+        let mesh = shapes::perturbed_plane_grid(100, 100, 2.0, 2.0, 0.3, 17);
+        let options = HeatOptions {
+            boundary,
+            ..HeatOptions::default()
+        };
+        let field = heat_distances(&mesh, &from_vertex(source), options).unwrap();
+        let from = mesh.position(source);
+        let h = mesh.mean_edge_length();
+        errors(&field, |v| mesh.position(v).distance(from), 5.0 * h)
+    }
+
+    #[test]
+    fn sphere_error_is_small_and_shrinks_under_refinement() {
+        // 10 242 and 40 962 vertices. Measured: mean 0.65 % / 0.48 %, max 3.1 % / 3.1 %
+        // (the max sits at about 5 h from the source; it does not shrink because t ∝ h²),
+        // max absolute 0.019 / 0.014 (radius 1). Edge-graph Dijkstra has several percent.
+        let coarse = sphere_errors(5);
+        let fine = sphere_errors(6);
+        report("icosphere 10k", &coarse);
+        report("icosphere 40k", &fine);
+        for e in [&coarse, &fine] {
+            assert!(e.mean_relative < 0.008, "mean relative {}", e.mean_relative);
+            assert!(e.max_relative < 0.04, "max relative {}", e.max_relative);
+        }
+        assert!(fine.mean_relative < 0.85 * coarse.mean_relative);
+        assert!(fine.max_absolute < 0.85 * coarse.max_absolute);
+    }
+
+    #[test]
+    fn plane_matches_euclidean_distance_for_every_boundary_condition() {
+        // Perturbed 100 × 100 grid; measured mean 1.2-2.5 %, max 4-6.5 %, the same as
+        // potpourri3d (1.66 %) and libigl (1.77 %) for the centre source on this mesh.
+        let centre = 50 + 50 * 101;
+        for boundary in [Boundary::Neumann, Boundary::Dirichlet, Boundary::Average] {
+            for source in [centre, 0, 50, 20 + 70 * 101] {
+                let e = plane_errors(boundary, source);
+                report(&format!("plane {boundary:?} from {source}"), &e);
+                assert!(e.mean_relative < 0.03, "mean relative {}", e.mean_relative);
+                assert!(e.max_relative < 0.07, "max relative {}", e.max_relative);
+                assert!(e.max_absolute < 0.1, "max absolute {}", e.max_absolute);
+            }
+        }
+    }
+
+    #[test]
+    fn cylinder_matches_the_unrolled_distance() {
+        let (segments, rows, height) = (128, 80, 4.0);
+        let mesh = shapes::cylinder(1.0, height, segments, rows);
+        let source = (rows / 2 * segments) as u32;
+        let field = heat_distances(&mesh, &from_vertex(source), HeatOptions::default()).unwrap();
+        let unrolled = |v: u32| {
+            let (i, j) = (v as usize % segments, v as usize / segments);
+            let turn = std::f64::consts::TAU * i.min(segments - i) as f64 / segments as f64;
+            let rise = height * (j as f64 - (rows / 2) as f64) / rows as f64;
+            turn.hypot(rise)
+        };
+        let e = errors(&field, unrolled, 5.0 * mesh.mean_edge_length());
+        report("cylinder", &e);
+        assert!(e.mean_relative < 0.02, "mean relative {}", e.mean_relative);
+        assert!(e.max_relative < 0.06, "max relative {}", e.max_relative);
+    }
+
+    #[test]
+    fn measure() {
+        let centre = 50 + 50 * 101;
+        let _ = centre;
+    }
+}
