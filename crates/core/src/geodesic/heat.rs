@@ -117,6 +117,7 @@ impl Default for HeatOptions {
 #[derive(Debug)]
 pub struct HeatSolver {
     operator: GradientOperator,
+    positions: Vec<Vec3>,
     edge_vertices: Vec<[u32; 2]>,
     /// Component of each vertex, [`INVALID`] for vertices without geometry.
     vertex_component: Vec<u32>,
@@ -133,8 +134,18 @@ pub struct HeatSolver {
     time: f64,
 }
 
-/// Heat impulse of one source: up to three vertices with their share of one unit of heat.
-type Impulse = [(u32, f64); 3];
+/// One vertex of a source's vertex, edge or face.
+#[derive(Clone, Copy)]
+struct SourceCorner {
+    vertex: u32,
+    /// The vertex's share of the source's unit of heat (its barycentric coordinate).
+    weight: f64,
+    /// Straight-line distance from the source point, the exact distance inside a face.
+    distance: f64,
+}
+
+/// Heat impulse of one source: up to three corners (unused ones have weight 0).
+type Impulse = [SourceCorner; 3];
 
 impl HeatSolver {
     /// Builds the operators and factors `M + t L` (Neumann, and Dirichlet when asked for and
@@ -178,6 +189,7 @@ impl HeatSolver {
             .collect();
         Ok(HeatSolver {
             operator: GradientOperator::new(mesh),
+            positions: mesh.positions().to_vec(),
             edge_vertices,
             vertex_component,
             component_count,
@@ -205,8 +217,12 @@ impl HeatSolver {
     ///
     /// Sources may be vertices, edge points or face points: a point gets one unit of heat,
     /// split over its edge's or face's vertices by its (barycentric) coordinates. The result
-    /// is shifted so that the smallest distance at a source is 0 in every component with a
-    /// source, and negative values (possible near the sources) are clamped to 0. Vertices in
+    /// is shifted so that the nearest source is at distance 0 in every component with a
+    /// source: a source vertex gets 0; the corners of a source edge or face get, on
+    /// barycentric average, their straight-line distance to the point, so the value
+    /// [`DistanceField::at`] interpolates at the point is that average, the closest a linear
+    /// interpolant comes to the cone of the true distance (see `source_offset` in the
+    /// source). Negative values (possible next to the sources) are clamped to 0. Vertices in
     /// components without a source are unreachable (`f64::INFINITY`); so are all vertices
     /// when `sources` is empty.
     ///
@@ -219,10 +235,10 @@ impl HeatSolver {
         DistanceField::new(self.shift_to_sources(potential, &impulses))
     }
 
-    /// The vertices and heat shares of one source.
+    /// The corners and heat shares of one source.
     fn impulse(&self, source: SurfacePoint) -> Impulse {
         let n = self.vertex_count();
-        match source {
+        let shares: [(u32, f64); 3] = match source {
             SurfacePoint::Vertex(v) => {
                 assert!((v as usize) < n, "source vertex {v} of {n}");
                 [(v, 1.0), (v, 0.0), (v, 0.0)]
@@ -235,24 +251,30 @@ impl HeatSolver {
             }
             SurfacePoint::Face { face, bary } => {
                 let faces = self.operator.faces();
-                assert!(
-                    (face as usize) < faces.len(),
-                    "source face {face} of {}",
-                    faces.len()
-                );
+                let count = faces.len();
+                assert!((face as usize) < count, "source face {face} of {count}");
                 let [a, b, c] = faces[face as usize];
                 [(a, bary[0]), (b, bary[1]), (c, bary[2])]
             }
-        }
+        };
+        let position = |v: u32| self.positions[v as usize];
+        let point = shares
+            .iter()
+            .fold(Vec3::ZERO, |sum, &(v, w)| sum + position(v) * w);
+        shares.map(|(vertex, weight)| SourceCorner {
+            vertex,
+            weight,
+            distance: position(vertex).distance(point),
+        })
     }
 
     /// The right-hand side `δ` of the heat flow: the sources' heat summed per vertex (none on
     /// vertices without geometry, whose rows are the identity).
     fn heat_vector(&self, impulses: &[Impulse]) -> Vec<f64> {
         let mut delta = vec![0.0; self.vertex_count()];
-        for &(v, w) in impulses.iter().flatten() {
-            if self.vertex_component[v as usize] != INVALID {
-                delta[v as usize] += w;
+        for corner in impulses.iter().flatten() {
+            if self.vertex_component[corner.vertex as usize] != INVALID {
+                delta[corner.vertex as usize] += corner.weight;
             }
         }
         delta
@@ -326,18 +348,15 @@ impl HeatSolver {
         solve(&self.poisson, rhs)
     }
 
-    /// Shifts `φ` per component so the nearest source is at 0; clamps negatives; marks
-    /// vertices without a source in their component unreachable.
+    /// Shifts `φ` per component so the nearest source is at 0 (see [`Self::source_offset`]);
+    /// clamps negatives; marks vertices without a source in their component unreachable.
     fn shift_to_sources(&self, mut potential: Vec<f64>, impulses: &[Impulse]) -> Vec<f64> {
         let mut offset = vec![f64::INFINITY; self.component_count];
         for impulse in impulses {
-            let c = self.vertex_component[impulse[0].0 as usize];
+            let c = self.vertex_component[impulse[0].vertex as usize];
             if c != INVALID {
-                let at_source: f64 = impulse
-                    .iter()
-                    .map(|&(v, w)| w * potential[v as usize])
-                    .sum();
-                offset[c as usize] = offset[c as usize].min(at_source);
+                let source = source_offset(impulse, &potential);
+                offset[c as usize] = offset[c as usize].min(source);
             }
         }
         potential
@@ -357,6 +376,22 @@ impl HeatSolver {
             });
         potential
     }
+}
+
+/// The value of the potential `φ` that means distance 0 at a source: the barycentric mean of
+/// `φ − d` over its corners, `d` the corners' straight-line distance to the source point.
+///
+/// For a vertex this is `φ` at the vertex. For an edge or face point it makes the corners, on
+/// average, as far from the source as they are inside their face, instead of putting the
+/// linear interpolant of the distance at 0 at the point: the true distance is a cone there,
+/// which no linear interpolant reaches, and zeroing the interpolant would make every distance
+/// too short by about half an edge (measured: −0.28 h from an edge point, −0.5 h from a face
+/// centre, against −0.1 h from a vertex).
+fn source_offset(impulse: &Impulse, potential: &[f64]) -> f64 {
+    impulse
+        .iter()
+        .map(|c| c.weight * (potential[c.vertex as usize] - c.distance))
+        .sum()
 }
 
 /// One-shot heat-method distances: [`HeatSolver::new`] followed by
@@ -458,8 +493,9 @@ fn solve(factor: &Llt<usize, f64>, mut b: Vec<f64>) -> Vec<f64> {
     b
 }
 
-/// The sparsity pattern shared by every matrix of the method: the face blocks of `L`
-/// followed by one diagonal entry per vertex, analysed once for Cholesky.
+/// The sparsity pattern shared by every matrix of the method: the lower triangles of the face
+/// blocks of `L` followed by one diagonal entry per vertex, analysed once for Cholesky (which
+/// reads only the lower triangle).
 struct Pattern {
     stiffness: Vec<Triplet<usize, usize, f64>>,
     structure: SymbolicSparseColMat<usize>,
@@ -468,7 +504,8 @@ struct Pattern {
 }
 
 impl Pattern {
-    fn new(n: usize, stiffness: Vec<Triplet<usize, usize, f64>>) -> Result<Self> {
+    fn new(n: usize, mut stiffness: Vec<Triplet<usize, usize, f64>>) -> Result<Self> {
+        stiffness.retain(|t| t.row >= t.col);
         let indices: Vec<Pair<usize, usize>> = stiffness
             .iter()
             .map(|t| Pair {
@@ -647,6 +684,252 @@ mod tests {
         report("cylinder", &e);
         assert!(e.mean_relative < 0.02, "mean relative {}", e.mean_relative);
         assert!(e.max_relative < 0.06, "max relative {}", e.max_relative);
+    }
+
+    #[test]
+    fn several_sources_give_about_the_minimum_of_single_sources() {
+        let mesh = shapes::jittered_sphere(1.0, 5, 0.3, 8);
+        let solver = HeatSolver::new(&mesh, HeatOptions::default()).unwrap();
+        let sources = [0, 3000, 7777].map(SurfacePoint::Vertex);
+        let together = solver.distances(&sources);
+        let singles: Vec<DistanceField> = sources.iter().map(|s| solver.distances(&[*s])).collect();
+        let h = mesh.mean_edge_length();
+        let (mut worst, mut sum) = (0.0f64, 0.0);
+        for v in 0..mesh.vertex_count() {
+            let nearest = singles
+                .iter()
+                .map(|f| f.as_slice()[v])
+                .fold(f64::INFINITY, f64::min);
+            let gap = (together.as_slice()[v] - nearest).abs();
+            worst = worst.max(gap);
+            sum += gap;
+        }
+        let mean = sum / mesh.vertex_count() as f64;
+        eprintln!(
+            "several sources vs min of single: mean {:.3} h, max {:.3} h",
+            mean / h,
+            worst / h
+        );
+        // Measured: mean 0.32 h, max 0.91 h. The Poisson fit does not put every source at
+        // exactly the same level, so regions of the other sources are offset by a fraction of h.
+        assert!(mean < 0.5 * h && worst < 1.5 * h);
+        let at_sources = sources.map(|s| together.at(&mesh, s).unwrap());
+        assert!(at_sources.contains(&0.0) && at_sources.iter().all(|&d| d < h));
+        let exact = |v: u32| {
+            let from = sources.map(|s| great_circle(&mesh, 1.0, s.position(&mesh))(v));
+            from.into_iter().fold(f64::INFINITY, f64::min)
+        };
+        let e = errors(&together, exact, 5.0 * h);
+        report("three sources", &e);
+        assert!(e.mean_relative < 0.01, "mean relative {}", e.mean_relative);
+    }
+
+    #[test]
+    fn edge_and_face_sources_match_great_circles_from_their_points() {
+        let mesh = shapes::icosphere(1.0, 5);
+        let solver = HeatSolver::new(&mesh, HeatOptions::default()).unwrap();
+        let h = mesh.mean_edge_length();
+        let sources = [
+            SurfacePoint::Edge { edge: 100, t: 0.3 },
+            SurfacePoint::Face {
+                face: 2000,
+                bary: [0.2, 0.3, 0.5],
+            },
+        ];
+        for source in sources {
+            let from = source.position(&mesh).normalized().unwrap();
+            let field = solver.distances(&[source]);
+            let e = errors(&field, great_circle(&mesh, 1.0, from), 5.0 * h);
+            report(&format!("{source:?}"), &e);
+            // Measured: mean 0.22 % / 0.37 %, max 2.9 % / 2.8 %, max absolute 0.5 h / 0.8 h
+            // (edge / face). With the interpolated distance at the point shifted to 0 instead
+            // (see `source_offset`) it was 1.2 % / 2.0 % mean.
+            assert!(e.mean_relative < 0.006, "mean relative {}", e.mean_relative);
+            assert!(e.max_relative < 0.04, "max relative {}", e.max_relative);
+            assert!(e.max_absolute < 1.0 * h, "max absolute {}", e.max_absolute);
+            // The corners' mean straight-line distance to the point (0.39 h, 0.59 h).
+            let at_source = field.at(&mesh, source).unwrap();
+            assert!(at_source > 0.2 * h && at_source < h, "{}", at_source / h);
+        }
+    }
+
+    /// Two spheres side by side, as one mesh.
+    fn two_spheres() -> TriMesh {
+        let one = shapes::icosphere(1.0, 3);
+        let n = one.vertex_count() as u32;
+        let shifted = one
+            .positions()
+            .iter()
+            .map(|&p| p + Vec3::new(5.0, 0.0, 0.0));
+        let positions = one.positions().iter().copied().chain(shifted).collect();
+        let faces = one
+            .faces()
+            .iter()
+            .copied()
+            .chain(one.faces().iter().map(|f| f.map(|v| v + n)))
+            .collect();
+        TriMesh::new(positions, faces).unwrap()
+    }
+
+    #[test]
+    fn components_without_a_source_are_unreachable() {
+        let mesh = two_spheres();
+        let half = mesh.vertex_count() / 2;
+        let solver = HeatSolver::new(&mesh, HeatOptions::default()).unwrap();
+        let field = solver.distances(&from_vertex(0));
+        assert!(field.as_slice()[..half].iter().all(|d| d.is_finite()));
+        assert_eq!(field.unreachable_count(), half);
+        // One source per component: each sphere gets its own distances, both starting at 0.
+        let both = solver.distances(&[
+            SurfacePoint::Vertex(0),
+            SurfacePoint::Vertex(half as u32 + 5),
+        ]);
+        assert_eq!(both.unreachable_count(), 0);
+        assert_eq!(both.get(half as u32 + 5), Some(0.0));
+        let max = |range: &[f64]| range.iter().copied().fold(0.0, f64::max);
+        let (first, second) = both.as_slice().split_at(half);
+        assert!((max(first) - std::f64::consts::PI).abs() < 0.1);
+        assert!((max(second) - std::f64::consts::PI).abs() < 0.1);
+        assert_eq!(
+            solver.distances(&[]).unreachable_count(),
+            mesh.vertex_count()
+        );
+    }
+
+    #[test]
+    fn unused_vertices_are_unreachable_and_harmless() {
+        let sphere = shapes::icosphere(1.0, 3);
+        let (mut positions, faces) = sphere.clone().into_parts();
+        positions.push(Vec3::new(9.0, 9.0, 9.0));
+        let mesh = TriMesh::new(positions, faces).unwrap();
+        let field = heat_distances(&mesh, &from_vertex(0), HeatOptions::default()).unwrap();
+        let reference = heat_distances(&sphere, &from_vertex(0), HeatOptions::default()).unwrap();
+        assert_eq!(field.get(sphere.vertex_count() as u32), None);
+        assert_eq!(
+            &field.as_slice()[..sphere.vertex_count()],
+            reference.as_slice()
+        );
+    }
+
+    #[test]
+    fn non_manifold_meshes_and_bad_options_are_rejected() {
+        let p = |x, y, z| Vec3::new(x, y, z);
+        let fin = TriMesh::new(
+            vec![
+                p(0., 0., 0.),
+                p(1., 0., 0.),
+                p(0., 1., 0.),
+                p(0., -1., 0.),
+                p(0., 0., 1.),
+            ],
+            vec![[0, 1, 2], [1, 0, 3], [0, 1, 4]],
+        )
+        .unwrap();
+        let bow_tie = TriMesh::new(
+            vec![
+                p(0., 0., 0.),
+                p(1., 0., 0.),
+                p(1., 1., 0.),
+                p(-1., 0., 0.),
+                p(-1., -1., 0.),
+            ],
+            vec![[0, 1, 2], [0, 3, 4]],
+        )
+        .unwrap();
+        for (mesh, needle) in [
+            (&fin, "edge 0-1 is shared by 3 faces"),
+            (&bow_tie, "vertex 0"),
+        ] {
+            let err = HeatSolver::new(mesh, HeatOptions::default()).unwrap_err();
+            assert!(matches!(err, Error::Topology(_)));
+            assert!(err.to_string().contains(needle), "{err}");
+        }
+        let sphere = shapes::icosphere(1.0, 1);
+        for time_factor in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let options = HeatOptions {
+                time_factor,
+                ..HeatOptions::default()
+            };
+            assert!(matches!(
+                HeatSolver::new(&sphere, options),
+                Err(Error::InvalidInput(_))
+            ));
+        }
+    }
+
+    /// Edge-graph Dijkstra: an upper bound of the geodesic distance.
+    fn edge_dijkstra(mesh: &TriMesh, source: u32) -> Vec<f64> {
+        use std::cmp::Reverse;
+        use std::collections::BinaryHeap;
+        let conn = mesh.connectivity();
+        let mut dist = vec![f64::INFINITY; mesh.vertex_count()];
+        let mut queue = BinaryHeap::from([(Reverse(0u64), source)]);
+        dist[source as usize] = 0.0;
+        while let Some((Reverse(bits), v)) = queue.pop() {
+            let d = f64::from_bits(bits);
+            if d > dist[v as usize] {
+                continue;
+            }
+            for w in conn.neighbors(v) {
+                let candidate = d + mesh.position(v).distance(mesh.position(w));
+                if candidate < dist[w as usize] {
+                    dist[w as usize] = candidate;
+                    queue.push((Reverse(candidate.to_bits()), w));
+                }
+            }
+        }
+        dist
+    }
+
+    /// Face scans with boundaries, holes and slivers: every distance lies between 95 % of the
+    /// straight-line distance and the edge-path length, up to a few edge lengths `h`.
+    #[test]
+    fn face_scans_get_plausible_distances() {
+        let dir =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/faces");
+        for name in ["facefuns_f26.ply", "stfaces_neutral.ply"] {
+            let path = dir.join(name);
+            if !path.exists() {
+                eprintln!("skipping {name}: shared data not found");
+                continue;
+            }
+            let mesh = crate::io::read(&path).unwrap();
+            let source = (mesh.vertex_count() / 2) as u32;
+            let h = mesh.mean_edge_length();
+            let upper = edge_dijkstra(&mesh, source);
+            for boundary in [Boundary::Average, Boundary::Neumann, Boundary::Dirichlet] {
+                let options = HeatOptions {
+                    boundary,
+                    ..HeatOptions::default()
+                };
+                let field = heat_distances(&mesh, &from_vertex(source), options).unwrap();
+                let from = mesh.position(source);
+                let (mut below, mut above, mut ratio_sum, mut count) = (f64::MIN, f64::MIN, 0.0, 0);
+                for (v, &d) in field.as_slice().iter().enumerate() {
+                    if !upper[v].is_finite() {
+                        assert!(!d.is_finite(), "vertex {v} is unreachable by edges");
+                        continue;
+                    }
+                    let straight = mesh.position(v as u32).distance(from);
+                    below = below.max((0.95 * straight - d) / h);
+                    above = above.max((d - upper[v]) / h);
+                    if upper[v] > 10.0 * h {
+                        ratio_sum += d / upper[v];
+                        count += 1;
+                    }
+                }
+                let mean_ratio = ratio_sum / count as f64;
+                eprintln!(
+                    "{name} {boundary:?}: max (0.95 chord − heat) {below:.2} h, \
+                     max (heat − edge path) {above:.2} h, mean heat / edge path {mean_ratio:.4}"
+                );
+                // Measured: at most 1.3 h below 95 % of the chord (far boundary vertices of
+                // facefuns_f26, where libigl agrees with us), at most 2.4 h above the edge
+                // path (Dirichlet), mean ratio to the edge path 0.90-0.95.
+                assert!(below < 2.5 && above < 3.5, "{below} {above}");
+                assert!((0.85..0.98).contains(&mean_ratio), "{mean_ratio}");
+            }
+        }
     }
 
     #[test]
