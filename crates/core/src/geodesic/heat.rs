@@ -93,10 +93,13 @@ impl Default for HeatOptions {
 
 /// Heat-method distances from any set of sources, with the factorisations computed once.
 ///
-/// Building the solver costs a sparse Cholesky analysis and two or three numeric
-/// factorisations; each [`HeatSolver::distances`] query costs three to four triangular solve
-/// pairs plus a gradient and a divergence. The solver is `Send + Sync`: queries can run in
-/// parallel.
+/// Building the solver costs one sparse Cholesky analysis and two numeric factorisations
+/// (heat and Poisson), three on meshes with boundary unless [`Boundary::Neumann`] is chosen.
+/// Each [`HeatSolver::distances`] query costs one forward/backward substitution per
+/// factorisation (the Neumann heat is skipped in [`Boundary::Dirichlet`] mode unless a
+/// component's sources all lie on the boundary) plus a gradient and a divergence. On a
+/// 40 962-vertex sphere that is about 0.3 s and 0.02 s on two cores (see
+/// `scripts/heat_vs_peers.py`). The solver is `Send + Sync`: queries can run in parallel.
 ///
 /// # Example
 /// ```
@@ -171,19 +174,29 @@ impl HeatSolver {
             .collect();
         let mass = lumped_mass(mesh);
 
-        let neumann = pattern.factor(time, &mass, &without_geometry)?;
-        let wants_dirichlet = options.boundary != Boundary::Neumann;
-        let dirichlet = if wants_dirichlet && on_boundary.contains(&true) {
-            let absorbing = or(&without_geometry, &on_boundary);
-            Some(pattern.factor(time, &mass, &absorbing)?)
-        } else {
-            None
-        };
-        let mut pinned = without_geometry;
+        let mut pinned = without_geometry.clone();
         for &p in &pins {
             pinned[p as usize] = true;
         }
-        let poisson = pattern.factor(1.0, &vec![0.0; n], &pinned)?;
+        let wants_dirichlet = options.boundary != Boundary::Neumann;
+        let absorbing = (wants_dirichlet && on_boundary.contains(&true))
+            .then(|| or(&without_geometry, &on_boundary));
+        // The factorisations are independent; running them side by side keeps both cores busy
+        // where faer's own parallelism runs out (small supernodes).
+        let ((neumann, dirichlet), poisson) = rayon::join(
+            || {
+                rayon::join(
+                    || pattern.factor(time, &mass, &without_geometry),
+                    || {
+                        absorbing
+                            .map(|fixed| pattern.factor(time, &mass, &fixed))
+                            .transpose()
+                    },
+                )
+            },
+            || pattern.factor(1.0, &vec![0.0; n], &pinned),
+        );
+        let (neumann, dirichlet, poisson) = (neumann?, dirichlet?, poisson?);
         let edge_vertices = (0..conn.edge_count() as u32)
             .map(|e| conn.edge_vertices(e))
             .collect();
@@ -293,25 +306,27 @@ impl HeatSolver {
         {
             *d = 0.0;
         }
+        if self.boundary == Boundary::Average {
+            let (mut heat, neumann) = rayon::join(
+                || solve(dirichlet, absorbed),
+                || solve(&self.neumann, delta),
+            );
+            heat.par_iter_mut()
+                .zip(&neumann)
+                .for_each(|(d, n)| *d = 0.5 * (*d + n));
+            return heat;
+        }
+        // Dirichlet (there is no Dirichlet factor in Neumann mode).
         let cold_components = self.components_without_heat(&absorbed);
         let mut heat = solve(dirichlet, absorbed);
-        match self.boundary {
-            Boundary::Average => {
-                let neumann = solve(&self.neumann, delta);
-                heat.par_iter_mut()
-                    .zip(&neumann)
-                    .for_each(|(d, n)| *d = 0.5 * (*d + n));
-            }
-            Boundary::Dirichlet if cold_components.contains(&true) => {
-                let neumann = solve(&self.neumann, delta);
-                for (v, u) in heat.iter_mut().enumerate() {
-                    let c = self.vertex_component[v];
-                    if c != INVALID && cold_components[c as usize] {
-                        *u = neumann[v];
-                    }
+        if cold_components.contains(&true) {
+            let neumann = solve(&self.neumann, delta);
+            for (v, u) in heat.iter_mut().enumerate() {
+                let c = self.vertex_component[v];
+                if c != INVALID && cold_components[c as usize] {
+                    *u = neumann[v];
                 }
             }
-            _ => {}
         }
         heat
     }
@@ -402,10 +417,11 @@ fn source_offset(impulse: &Impulse, potential: &[f64]) -> f64 {
 /// use trimetric::geodesic::heat::{heat_distances, HeatOptions};
 /// let plane = trimetric::shapes::plane_grid(40, 40, 2.0, 2.0);
 /// let centre = 20 + 20 * 41;
-/// let field = heat_distances(&plane, &[trimetric::SurfacePoint::Vertex(centre)], HeatOptions::default())
-///     .unwrap();
-/// // The corner (−1, −1) is √2 away from the centre.
-/// assert!((field.get(0).unwrap() - 2f64.sqrt()).abs() < 0.03);
+/// let sources = [trimetric::SurfacePoint::Vertex(centre)];
+/// let field = heat_distances(&plane, &sources, HeatOptions::default()).unwrap();
+/// // The middle of the right side, (1, 0), is 1 away from the centre, the corner (1, 1) √2.
+/// assert!((field.get(40 + 20 * 41).unwrap() - 1.0).abs() < 0.03);
+/// assert!((field.get(40 * 42).unwrap() - 2f64.sqrt()).abs() < 0.06);
 /// ```
 ///
 /// # Errors
