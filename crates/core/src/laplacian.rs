@@ -34,9 +34,10 @@
 //! with `ε =` [`DEGENERACY_RATIO`]. A face's stiffness block is its edge vectors' Gram matrix
 //! divided by that common denominator, so it stays positive semi-definite with zero row sums
 //! (clamping each cotangent separately could make it indefinite), and `|cot θ| ≤ 1 / (2ε)`.
-//! The regularisation only acts on faces flatter than an equilateral triangle by a factor of
-//! about 300 (an angle below about 0.1°); on those the face behaves like one of doubled area
-//! `max(|N|, ε Σ l²)`. [`GradientOperator`] uses the same effective area, so
+//! Since `|N| = a b sin θ_min` (`a, b` the two longer sides, `b ≥ a/2`), the regularisation
+//! acts on every face whose smallest angle is below `asin 2ε ≈ 0.11°` and on no face whose
+//! smallest angle exceeds `asin 6ε ≈ 0.34°` (an equilateral face has `|N| / Σ l² ≈ 0.29`);
+//! such a face behaves like one of doubled area `max(|N|, ε Σ l²)`. [`GradientOperator`] uses the same effective area, so
 //! `L u = −div(grad u)` holds on every mesh, slivers included.
 
 use faer::sparse::{SparseColMat, Triplet};
