@@ -307,10 +307,10 @@ impl HeatSolver {
             *d = 0.0;
         }
         if self.boundary == Boundary::Average {
-            let (mut heat, neumann) = rayon::join(
-                || solve(dirichlet, absorbed),
-                || solve(&self.neumann, delta),
-            );
+            // Sequential on purpose: each solve is parallel already, and two at once were
+            // slower on two busy cores.
+            let mut heat = solve(dirichlet, absorbed);
+            let neumann = solve(&self.neumann, delta);
             heat.par_iter_mut()
                 .zip(&neumann)
                 .for_each(|(d, n)| *d = 0.5 * (*d + n));
