@@ -15,6 +15,7 @@
 pub mod directions;
 pub mod edge;
 pub mod exact;
+pub mod heat;
 pub mod refine;
 mod solve;
 pub mod trace;
