@@ -8,19 +8,21 @@ Usage (from the repository root):
     cargo build --release
     /work/venv-gbench/bin/python scripts/geodesic_peers.py [--runs 3] [--skip-slow]
         [--meshes ico10k ico40k jitter40k hull10k igea FILE.ply ...] [--slow-budget 300]
+        [--binary $CARGO_TARGET_DIR/release/trimetric]
 
 Meshes (written once into --workdir, default $TMPDIR/trimetric-geodesic-peers):
     ico10k, ico40k  `trimetric shape icosphere --resolution 5 / 6` (10 242 / 40 962 vertices)
     jitter40k       ico40k with every vertex moved tangentially by up to 0.35 mean edge
                     lengths in a random direction, then projected back onto the unit sphere
     hull10k         the convex hull of 10 242 uniformly random points on the unit sphere:
-                    irregular valences, sizes and shapes (some near-degenerate triangles)
+                    irregular valences, sizes and shapes (half the faces obtuse, angles down to 0.2°)
     igea            the scan /work/shared/data/faces/igea.ply (converted to a triangle PLY by
                     `trimetric convert` when trimesh cannot read it: it is stored as strips)
     any other name  a mesh file, like igea
 On the unit spheres the truth is the great-circle distance arccos(p . q) from vertex 0, and
 the exact polyhedral distance (pygeodesic's MMP) is shown too; on other meshes the truth is
-MMP. Relative errors exclude the vertices within 3 mean edge lengths of the source.
+MMP, and the source is the vertex nearest the centroid. Relative errors exclude the
+vertices within 3 mean edge lengths of the source.
 
 Every tool sees the same vertices and faces: the file is read with trimesh (process=False)
 and the counts are checked against trimetric's (`trimetric info --json` and the number of
@@ -31,7 +33,9 @@ separately where the tool splits them. Medians over --runs; a method whose runs 
 REPEAT_BUDGET seconds in total stops repeating (the `runs` column says how many were made).
 Methods of `trimetric geodesic --method` that this build does not have (exact, heat, until
 they land) are reported as not available. Slow peers (libigl's exact geodesic) run in a
-child process killed after --slow-budget seconds, or not at all with --skip-slow.
+child process killed after --slow-budget seconds, or not at all with --skip-slow (it took
+about 100 s at 40k vertices on this 2-core machine, and over 300 s on igea: a whole run took
+about 20 minutes, half of it libigl's exact geodesic).
 
 The time ratio is to trimetric's directions method at rings 2 (the default, REFERENCE_ROW).
 A point-to-point table follows for a far target, the vertex whose true distance is closest to
@@ -68,20 +72,18 @@ JITTER = 0.35
 FAR_FRACTION = 2.0 / 3.0  # of the farthest distance: the point-to-point target
 SEED = 20240613
 
-# trimetric geodesic --method variants for the full field: (label, CLI arguments).
-OUR_FIELD_METHODS = [
-    ("trimetric edge", ["--method", "edge"]),
-    ("trimetric directions k=1", ["--method", "directions", "--rings", "1"]),
-    (REFERENCE_ROW, ["--method", "directions", "--rings", "2"]),
-    ("trimetric directions k=3", ["--method", "directions", "--rings", "3"]),
-    ("trimetric directions k=2 n=4", ["--method", "directions", "--rings", "2",
-                                      "--directions", "4"]),
-    ("trimetric refine steiner=2", ["--method", "refine", "--steiner", "2"]),
-    ("trimetric exact", ["--method", "exact"]),
-    ("trimetric heat", ["--method", "heat"]),
+# trimetric geodesic variants: (label, CLI arguments, also timed point to point).
+OUR_METHODS = [
+    ("trimetric edge", ["--method", "edge"], True),
+    ("trimetric directions k=1", ["--method", "directions", "--rings", "1"], True),
+    (REFERENCE_ROW, ["--method", "directions", "--rings", "2"], True),
+    ("trimetric directions k=3", ["--method", "directions", "--rings", "3"], True),
+    ("trimetric directions k=2 n=4",
+     ["--method", "directions", "--rings", "2", "--directions", "4"], False),
+    ("trimetric refine steiner=2", ["--method", "refine", "--steiner", "2"], False),
+    ("trimetric exact", ["--method", "exact"], True),
+    ("trimetric heat", ["--method", "heat"], True),
 ]
-OUR_PATH_METHODS = [m for m in OUR_FIELD_METHODS
-                    if "n=4" not in m[0] and "refine" not in m[0]]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -298,7 +300,8 @@ def not_available(proc):
 
 
 def our_run(mesh, args, workdir, field_out):
-    """One `trimetric geodesic --json` run; returns (phases, (json, field or None, wall))."""
+    """One `trimetric geodesic --json` run; returns ({solve, wall seconds}, (json, field or
+    None)): solve is the time trimetric reports, wall the whole process's."""
     csv = os.path.join(workdir, "field.csv")
     cmd = ["geodesic", mesh.path, "--from", f"v{mesh.source}", *args, "--json", "--quiet"]
     if field_out:
@@ -310,7 +313,7 @@ def our_run(mesh, args, workdir, field_out):
         raise CliError(proc)
     out = json.loads(proc.stdout)
     values = read_field(csv, len(mesh.vertices)) if field_out else None
-    return {"solve": out["seconds"]}, (out, values, wall)
+    return {"solve": out["seconds"], "wall": wall}, (out, values)
 
 
 class CliError(Exception):
@@ -332,12 +335,13 @@ def ours(mesh, label, args, runs, workdir, target=None):
     """A Result for one trimetric method: the full field, or the path to `target`."""
     extra = args + ([] if target is None else ["--to", f"v{target}"])
     try:
-        phases, (out, values, wall), n = repeat(
+        phases, (out, values), n = repeat(
             lambda: our_run(mesh, extra, workdir, field_out=target is None), runs)
     except CliError as e:
         return skipped(label, "not available in this build" if e.unavailable else f"failed: {e}")
     r = Result(label, phases["solve"], n, values,
-               note=f"wall {wall:.3f} s with file read", touched=out["touched_fraction"])
+               note=f"wall {phases['wall']:.3f} s with file read",
+               touched=out["touched_fraction"])
     if target is not None:
         t = out["targets"][0]
         r.distance, r.path_length, r.path_points = t["distance"], t["path_length"], t["path_points"]
@@ -586,7 +590,7 @@ def print_path_table(mesh, target, results, truth, truth_name):
 
 
 def field_results(mesh, args):
-    results = [ours(mesh, label, cli, args.runs, args.workdir) for label, cli in OUR_FIELD_METHODS]
+    results = [ours(mesh, label, cli, args.runs, args.workdir) for label, cli, _ in OUR_METHODS]
     for label, module, run, slow in PEERS:
         results += with_solve_only(peer(mesh, label, module, run, slow, args))
     return results
@@ -594,7 +598,7 @@ def field_results(mesh, args):
 
 def path_results(mesh, target, args):
     results = [ours(mesh, label, cli, args.runs, args.workdir, target)
-               for label, cli in OUR_PATH_METHODS]
+               for label, cli, point_to_point in OUR_METHODS if point_to_point]
     results += [peer_path(mesh, target, label, module, run, args.runs)
                 for label, module, run in PATH_PEERS]
     return results
