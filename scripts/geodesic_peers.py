@@ -15,7 +15,8 @@ Meshes (written once into --workdir, default $TMPDIR/trimetric-geodesic-peers):
     jitter40k       ico40k with every vertex moved tangentially by up to 0.35 mean edge
                     lengths in a random direction, then projected back onto the unit sphere
     hull10k         the convex hull of 10 242 uniformly random points on the unit sphere:
-                    irregular valences, sizes and shapes (half the faces obtuse, angles down to 0.2°)
+                    irregular valences, sizes and shapes (half the faces obtuse, angles
+                    down to 0.2 degrees)
     igea            the scan /work/shared/data/faces/igea.ply (converted to a triangle PLY by
                     `trimetric convert` when trimesh cannot read it: it is stored as strips)
     any other name  a mesh file, like igea
