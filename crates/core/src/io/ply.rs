@@ -7,6 +7,11 @@
 //! blue` as colours, every other scalar as a [`ScalarProperty`](crate::io::ScalarProperty).
 //! Writes `double` coordinates and scalars, `uchar` colours and `uchar`/`int` face lists,
 //! which MeshLab and ParaView both read.
+//!
+//! Binary files take a fast path where they can: all-scalar vertex records are decoded at
+//! fixed offsets, and face records with one integer list straight from the bytes. Everything
+//! else, and every face record that is truncated or invalid, goes value by value through
+//! `Values`, which alone reports errors, so both paths give the same results and messages.
 
 use std::io::Write;
 
