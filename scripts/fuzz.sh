@@ -14,6 +14,6 @@ for target in ply obj stl off; do
     find "$shared" -name "*.$target" -size -200k -exec cp -n {} "$corpus/" \; 2>/dev/null || true
   fi
   echo "== fuzzing $target for ${seconds}s"
-  cargo fuzz run --sanitizer none "$target" "$corpus" -- -max_total_time="$seconds" -rss_limit_mb=2048 -max_len=65536
+  cargo fuzz run --sanitizer none "$target" "$corpus" -- -max_total_time="$seconds" -rss_limit_mb=2048 -max_len=65536 -timeout=10 -malloc_limit_mb=1024
 done
 echo "all fuzz targets ran ${seconds}s each without a crash"

@@ -123,6 +123,12 @@ pub struct GeodesicArgs {
     /// Directions method: directions per cluster edge (default: the continuous limit).
     #[arg(long)]
     pub directions: Option<u32>,
+    /// Heat method: diffusion time in units of the squared mean edge length.
+    #[arg(long, default_value_t = 1.0)]
+    pub time_factor: f64,
+    /// Heat method: boundary condition of the heat flow.
+    #[arg(long, value_enum, default_value_t = HeatBoundary::Average)]
+    pub boundary: HeatBoundary,
     /// Refine method: Steiner points per edge.
     #[arg(long, default_value_t = 3)]
     pub steiner: u32,
@@ -147,4 +153,16 @@ pub enum GeodesicMethod {
     Refine,
     /// The exact polyhedral distance (window propagation).
     Exact,
+    /// The heat method (Crane et al. 2013).
+    Heat,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum HeatBoundary {
+    /// Zero flux across the boundary.
+    Neumann,
+    /// Zero heat on the boundary.
+    Dirichlet,
+    /// The mean of both (Crane et al.'s recommendation).
+    Average,
 }

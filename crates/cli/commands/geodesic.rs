@@ -8,12 +8,13 @@ use anyhow::{bail, Context, Result};
 use serde::Serialize;
 use serde_json::json;
 use trimetric::geodesic::directions::DirectionOptions;
+use trimetric::geodesic::heat::{Boundary, HeatOptions};
 use trimetric::geodesic::{self, Geodesics, Method, SurfacePath};
 use trimetric::io::{self, ScalarProperty, VertexAttributes};
 use trimetric::spatial::SurfaceIndex;
 use trimetric::{SurfacePoint, TriMesh, Vec3};
 
-use crate::cli::{GeodesicArgs, GeodesicMethod};
+use crate::cli::{GeodesicArgs, GeodesicMethod, HeatBoundary};
 use crate::output;
 use crate::progress::Steps;
 
@@ -145,6 +146,14 @@ fn method(args: &GeodesicArgs) -> Method {
             directions_per_edge: args.directions,
         }),
         GeodesicMethod::Exact => Method::Exact,
+        GeodesicMethod::Heat => Method::Heat(HeatOptions {
+            time_factor: args.time_factor,
+            boundary: match args.boundary {
+                HeatBoundary::Neumann => Boundary::Neumann,
+                HeatBoundary::Dirichlet => Boundary::Dirichlet,
+                HeatBoundary::Average => Boundary::Average,
+            },
+        }),
         GeodesicMethod::Refine => Method::Refine {
             steiner: args.steiner,
         },

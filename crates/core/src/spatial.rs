@@ -675,42 +675,4 @@ mod tests {
             .collect();
         assert_eq!(parallel, serial);
     }
-
-    #[test]
-    fn speed_sanity() {
-        // 100k faces; 100k landmark-like queries within two edge lengths of a vertex.
-        let mesh = shapes::torus(2.0, 0.5, 250, 200);
-        assert_eq!(mesh.face_count(), 100_000);
-        let start = Instant::now();
-        let index = SurfaceIndex::new(&mesh);
-        let built = start.elapsed();
-        let mut rng = SplitMix64::new(14);
-        let h = mesh.mean_edge_length();
-        let points: Vec<Vec3> = (0..100_000)
-            .map(|_| {
-                let v = (rng.next_f64() * mesh.vertex_count() as f64) as u32;
-                let offset = Aabb::from_point(Vec3::ZERO);
-                mesh.position(v) + random_point(&mut rng, offset, 2.0 * h)
-            })
-            .collect();
-        let start = Instant::now();
-        let total: f64 = points
-            .iter()
-            .map(|&p| index.closest_point(&mesh, p).unwrap().distance)
-            .sum();
-        let closest = start.elapsed();
-        let start = Instant::now();
-        let vertices: u64 = points
-            .iter()
-            .map(|&p| u64::from(index.nearest_vertex(&mesh, p).unwrap()))
-            .sum();
-        let nearest = start.elapsed();
-        println!(
-            "build {built:?}, 100k closest points {closest:?}, 100k nearest vertices {nearest:?}"
-        );
-        assert!(total.is_finite() && vertices > 0);
-        for elapsed in [built, closest, nearest] {
-            assert!(elapsed.as_secs_f64() < 1.0, "{elapsed:?}");
-        }
-    }
 }

@@ -4,7 +4,9 @@ use crate::error::Result;
 use crate::geodesic::directions::{DirectionOptions, DirectionSolver};
 use crate::geodesic::edge::{self, EdgeGraph};
 use crate::geodesic::exact::ExactSolver;
+use crate::geodesic::heat::{HeatOptions, HeatSolver};
 use crate::geodesic::refine::SteinerGraph;
+use crate::geodesic::trace::trace_path;
 use crate::geodesic::{DistanceField, SurfacePath};
 use crate::mesh::TriMesh;
 use crate::surface_point::SurfacePoint;
@@ -19,6 +21,9 @@ pub enum Method {
     /// The exact polyhedral distance by window propagation ([`crate::geodesic::exact`]); paths
     /// are exact geodesics across faces.
     Exact,
+    /// The heat method (Crane et al. 2013, [`crate::geodesic::heat`]); paths are traced down
+    /// its field across faces.
+    Heat(HeatOptions),
     /// The paper's global refinement baseline: shortest paths through `steiner` extra
     /// points per edge, joined across every face ([`crate::geodesic::refine`]).
     Refine {
@@ -28,13 +33,14 @@ pub enum Method {
 }
 
 impl Method {
-    /// A short name for reports (`edge`, `directions`, `refine`, `exact`).
+    /// A short name for reports (`edge`, `directions`, `refine`, `exact`, `heat`).
     pub fn name(&self) -> &'static str {
         match self {
             Method::Edge => "edge",
             Method::Directions(_) => "directions",
             Method::Refine { .. } => "refine",
             Method::Exact => "exact",
+            Method::Heat(_) => "heat",
         }
     }
 }
@@ -82,6 +88,7 @@ pub fn solve(
     let graph = EdgeGraph::new(mesh);
     let result = match *method {
         Method::Exact => exact_geodesics(mesh, sources, targets)?,
+        Method::Heat(options) => heat_geodesics(mesh, options, sources, targets)?,
         Method::Edge => edge_geodesics(mesh, &graph, sources, targets),
         Method::Directions(options) => direction_geodesics(mesh, &graph, options, sources, targets),
         Method::Refine { steiner } => refine_geodesics(mesh, steiner, sources, targets),
@@ -273,6 +280,20 @@ fn exact_geodesics(
         g.touched_fraction = f;
     }
     Ok(g)
+}
+
+fn heat_geodesics(
+    mesh: &TriMesh,
+    options: HeatOptions,
+    sources: &[SurfacePoint],
+    targets: &[SurfacePoint],
+) -> Result<Geodesics> {
+    let field = HeatSolver::new(mesh, options)?.distances(sources);
+    let paths = targets
+        .iter()
+        .map(|&t| trace_path(mesh, &field, sources, t, None))
+        .collect();
+    Ok(finish(mesh, field, paths, sources, targets))
 }
 
 fn refine_geodesics(
