@@ -379,7 +379,6 @@ fn clamp01(t: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use std::time::Instant;
 
     use rayon::prelude::*;
 
