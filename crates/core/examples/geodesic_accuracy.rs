@@ -29,9 +29,9 @@ fn errors(field: &DistanceField, truth: &[f64], min_distance: f64) -> (f64, f64)
     (sum / n as f64, max)
 }
 
-fn report(name: &str, mesh: &TriMesh, truth: &[f64]) {
+fn report(name: &str, mesh: &TriMesh, source: u32, truth: &[f64]) {
     let h = mesh.mean_edge_length();
-    let src = [SurfacePoint::Vertex(0)];
+    let src = [SurfacePoint::Vertex(source)];
     let t = Instant::now();
     let graph = EdgeGraph::new(mesh);
     let d = edge::dijkstra(mesh, &graph, &src);
@@ -87,7 +87,12 @@ fn report_scan(path: &str, source: u32) {
     let exact = trimetric::geodesic::exact::exact_distances(&mesh, &[SurfacePoint::Vertex(source)])
         .unwrap();
     println!("{path}: exact field {:.3}s", t.elapsed().as_secs_f64());
-    report(path.rsplit('/').next().unwrap(), &mesh, exact.as_slice());
+    report(
+        path.rsplit('/').next().unwrap(),
+        &mesh,
+        source,
+        exact.as_slice(),
+    );
 }
 
 fn main() {
@@ -101,7 +106,7 @@ fn main() {
             .iter()
             .map(|p| p.dot(p0).clamp(-1.0, 1.0).acos())
             .collect();
-        report(&format!("icosphere {s}"), &mesh, &truth);
+        report(&format!("icosphere {s}"), &mesh, 0, &truth);
         let mesh = shapes::jittered_sphere(1.0, s, 0.3, 1);
         let p0 = mesh.position(0);
         let truth: Vec<f64> = mesh
@@ -109,12 +114,12 @@ fn main() {
             .iter()
             .map(|p| p.dot(p0).clamp(-1.0, 1.0).acos())
             .collect();
-        report(&format!("jittered sphere {s}"), &mesh, &truth);
+        report(&format!("jittered sphere {s}"), &mesh, 0, &truth);
     }
     for n in [100, 200] {
         let mesh = shapes::perturbed_plane_grid(n, n, 1.0, 1.0, 0.3, 3);
         let p0 = mesh.position(0);
         let truth: Vec<f64> = mesh.positions().iter().map(|p| p.distance(p0)).collect();
-        report(&format!("perturbed plane {n}"), &mesh, &truth);
+        report(&format!("perturbed plane {n}"), &mesh, 0, &truth);
     }
 }

@@ -111,29 +111,29 @@ fn admissible_edges(mesh: &TriMesh, v: u32, cluster: &RingCluster, local: &mut [
     edges
 }
 
-/// Edge-path distance from the centre to every cluster vertex, through cluster vertices
-/// (a small Dijkstra; clusters have tens of vertices).
+/// Edge-path distance from the centre to every cluster vertex along the cluster's own edges
+/// (Bellman–Ford sweeps over the few dozen edges until nothing changes; the sweeps follow
+/// the ring order, so two or three suffice).
 fn cluster_path_lengths(mesh: &TriMesh, cluster: &RingCluster, local: &[u32]) -> Vec<f64> {
     let conn = mesh.connectivity();
-    let n = cluster.vertices.len();
-    let mut dist = vec![f64::INFINITY; n];
-    let mut done = vec![false; n];
+    let mut dist = vec![f64::INFINITY; cluster.vertices.len()];
     dist[0] = 0.0;
-    for _ in 0..n {
-        let Some(i) = (0..n)
-            .filter(|&i| !done[i])
-            .min_by(|&a, &b| dist[a].total_cmp(&dist[b]))
-        else {
-            break;
-        };
-        done[i] = true;
-        let u = cluster.vertices[i];
-        for w in conn.neighbors(u) {
-            let j = local[w as usize] as usize;
-            if j < n {
-                let d = dist[i] + mesh.position(u).distance(mesh.position(w));
-                dist[j] = dist[j].min(d);
+    for _ in 0..cluster.vertices.len() {
+        let mut changed = false;
+        for &e in &cluster.edges {
+            let [a, b] = conn.edge_vertices(e);
+            let (i, j) = (local[a as usize] as usize, local[b as usize] as usize);
+            let l = mesh.position(a).distance(mesh.position(b));
+            if dist[i] + l < dist[j] {
+                dist[j] = dist[i] + l;
+                changed = true;
+            } else if dist[j] + l < dist[i] {
+                dist[i] = dist[j] + l;
+                changed = true;
             }
+        }
+        if !changed {
+            break;
         }
     }
     dist
