@@ -64,12 +64,11 @@ pub fn shorten(mesh: &TriMesh, path: &SurfacePath) -> SurfacePath {
     let mut best = path.clone();
     let mut best_length = path.length(mesh);
     for _ in 0..MAX_ROUNDS {
-        let r = straighten(mesh, &best.points); eprintln!("round {:?} {}", r.as_ref().map(|p| (p.length(mesh), p.points.len())), best_length);
-        let Some(next) = r else {
+        let Some(next) = straighten(mesh, &best.points) else {
             break;
         };
         let length = next.length(mesh);
-        if !(length < best_length) {
+        if length.is_nan() || length >= best_length {
             break;
         }
         best = next;
@@ -81,7 +80,7 @@ pub fn shorten(mesh: &TriMesh, path: &SurfacePath) -> SurfacePath {
 /// One round: the shortest path through the sleeve of `points`, or `None` when the sleeve
 /// cannot be built or unfolded.
 fn straighten(mesh: &TriMesh, points: &[SurfacePoint]) -> Option<SurfacePath> {
-    let points = without_repeats(mesh, points);
+    let points = without_repeats(points);
     let (&first, &last) = (points.first()?, points.last()?);
     if points.len() < 2 {
         return None;
@@ -94,18 +93,12 @@ fn straighten(mesh: &TriMesh, points: &[SurfacePoint]) -> Option<SurfacePath> {
     })
 }
 
-/// `points` without consecutive repeats of a position, keeping the exact last point.
-fn without_repeats(mesh: &TriMesh, points: &[SurfacePoint]) -> Vec<SurfacePoint> {
-    let mut out: Vec<SurfacePoint> = Vec::with_capacity(points.len());
-    for &p in points {
-        match out.last_mut() {
-            Some(q) if q.position(mesh) == p.position(mesh) => *q = p,
-            _ => out.push(p),
-        }
-    }
-    if let (Some(q), Some(&first)) = (out.first_mut(), points.first()) {
-        *q = first;
-    }
+/// `points` without consecutive repeats. Only identical points count as repeats: distinct
+/// vertices may share a position on a degenerate mesh, and merging them would leave
+/// neighbours that share no face.
+fn without_repeats(points: &[SurfacePoint]) -> Vec<SurfacePoint> {
+    let mut out = points.to_vec();
+    out.dedup();
     out
 }
 
@@ -182,12 +175,7 @@ fn sleeve_faces(mesh: &TriMesh, points: &[SurfacePoint]) -> Option<Vec<u32>> {
 }
 
 /// The faces the sleeve passes through at path point `x`, coming from `p` and going to `q`.
-fn faces_at(
-    mesh: &TriMesh,
-    p: SurfacePoint,
-    x: SurfacePoint,
-    q: SurfacePoint,
-) -> Option<Vec<u32>> {
+fn faces_at(mesh: &TriMesh, p: SurfacePoint, x: SurfacePoint, q: SurfacePoint) -> Option<Vec<u32>> {
     match x {
         SurfacePoint::Face { face, .. } => Some(vec![face]),
         SurfacePoint::Edge { edge, .. } => {
@@ -337,7 +325,7 @@ fn orient(o: P2, a: P2, b: P2) -> f64 {
 fn apex(a: P2, b: P2, from_a: f64, from_b: f64) -> Option<P2> {
     let d = sub(b, a);
     let len = d[0].hypot(d[1]);
-    if !(len > 0.0) {
+    if len.is_nan() || len <= 0.0 {
         return None;
     }
     let u = [d[0] / len, d[1] / len];
@@ -371,8 +359,7 @@ impl Sleeve {
         let portals = faces
             .windows(2)
             .map(|w| {
-                (3 * w[0]..3 * w[0] + 3)
-                    .find(|&h| conn.twin(h).map(|t| conn.face(t)) == Some(w[1]))
+                (3 * w[0]..3 * w[0] + 3).find(|&h| conn.twin(h).map(|t| conn.face(t)) == Some(w[1]))
             })
             .collect::<Option<Vec<u32>>>()?;
         let [a, b, c] = mesh.triangle(faces[0]);
@@ -446,15 +433,16 @@ impl Sleeve {
         let mut points = vec![first];
         for w in corners.windows(2) {
             let (a, b) = (w[0].position(gates), w[1].position(gates));
-            for g in w[0].gate + 1..w[1].gate {
-                points.push(self.crossing(mesh, g, gates[g], a, b));
+            let between = gates.iter().enumerate().take(w[1].gate).skip(w[0].gate + 1);
+            for (g, &gate) in between {
+                points.push(self.crossing(mesh, g, gate, a, b));
             }
             if w[1].gate + 1 < gates.len() {
                 points.push(vertex(&w[1]));
             }
         }
         points.push(last);
-        without_repeats(mesh, &points)
+        without_repeats(&points)
     }
 
     /// Where segment `a → b` crosses the portal of gate `g`, as a point on its edge.
@@ -512,7 +500,13 @@ fn funnel(gates: &[Gate]) -> Vec<Corner> {
         gate: 0,
         left: true,
     };
-    let (mut left, mut right) = (apex, Corner { left: false, ..apex });
+    let (mut left, mut right) = (
+        apex,
+        Corner {
+            left: false,
+            ..apex
+        },
+    );
     let mut corners = vec![apex];
     let mut i = 1;
     while i < gates.len() {
@@ -565,6 +559,8 @@ mod tests {
     use super::*;
     use crate::geodesic::edge::{shortest_path, EdgeGraph};
     use crate::geodesic::exact::ExactSolver;
+    use crate::geodesic::heat::{HeatOptions, HeatSolver};
+    use crate::geodesic::trace::trace_path;
     use crate::shapes;
 
     /// The edge path between two vertices, shortened; checks the invariants every result
@@ -585,7 +581,9 @@ mod tests {
         assert!(output.length(mesh) <= input.length(mesh));
         let conn = mesh.connectivity();
         for w in output.points.windows(2) {
-            let shared = faces_of(conn, w[0]).into_iter().any(|f| on_face(mesh, w[1], f));
+            let shared = faces_of(conn, w[0])
+                .into_iter()
+                .any(|f| on_face(mesh, w[1], f));
             assert!(shared, "{:?} and {:?} share no face", w[0], w[1]);
         }
     }
@@ -618,7 +616,11 @@ mod tests {
     fn shorten_wraps_around_the_corner_of_an_l_shape() {
         let grid = shapes::plane_grid(20, 20, 2.0, 2.0);
         let keep = |f: &[u32; 3]| {
-            let c = f.iter().map(|&v| grid.position(v)).fold(Vec3::ZERO, |s, p| s + p) / 3.0;
+            let c = f
+                .iter()
+                .map(|&v| grid.position(v))
+                .fold(Vec3::ZERO, |s, p| s + p)
+                / 3.0;
             !(c.x > 0.0 && c.y > 0.0)
         };
         let faces = grid.faces().iter().copied().filter(keep).collect();
@@ -631,7 +633,10 @@ mod tests {
         let (_, path) = shorten_edge_path(&mesh, a, b);
         let analytic = 2.0 * 0.9f64.hypot(0.5);
         let error = (path.length(&mesh) - analytic).abs();
-        println!("L-shape: shortened {} analytic {analytic} error {error:.2e}", path.length(&mesh));
+        println!(
+            "L-shape: shortened {} analytic {analytic} error {error:.2e}",
+            path.length(&mesh)
+        );
         assert!(error < 1e-12);
         assert!(path.points.contains(&SurfacePoint::Vertex(corner)));
     }
@@ -650,8 +655,28 @@ mod tests {
                  rel. error {error:.2e}, {} points",
                 path.points.len()
             );
-            assert!(error > -1e-9 && error < 1e-3, "{a} -> {b}: relative error {error}");
+            assert!(
+                error > -1e-9 && error < 1e-3,
+                "{a} -> {b}: relative error {error}"
+            );
         }
+    }
+
+    #[test]
+    fn shorten_straightens_a_heat_method_trace_on_an_icosphere() {
+        let mesh = shapes::icosphere(1.0, 4);
+        let (source, target) = (SurfacePoint::Vertex(0), SurfacePoint::Vertex(1500));
+        let heat = HeatSolver::new(&mesh, HeatOptions::default()).unwrap();
+        let field = heat.distances(&[source]);
+        let traced = trace_path(&mesh, &field, &[source], target, None).unwrap();
+        let output = shorten(&mesh, &traced);
+        assert_valid(&mesh, &traced, &output);
+        let mut solver = ExactSolver::new(&mesh).unwrap();
+        let exact = solver.distances(&[source]).get(1500).unwrap();
+        let (before, after) = (traced.length(&mesh), output.length(&mesh));
+        let error = (after - exact) / exact;
+        println!("heat trace: traced {before:.9} shortened {after:.9} exact {exact:.9} rel. error {error:.2e}");
+        assert!(error > -1e-9 && error < 1e-3);
     }
 
     #[test]
@@ -665,25 +690,12 @@ mod tests {
         assert_eq!(path.points, vec![SurfacePoint::Vertex(5)]);
         let (before, path) = shorten_edge_path(&mesh, 0, 1);
         assert!(path.length(&mesh) <= before);
-    }
-}
-#[cfg(test)]
-mod debug_tests {
-    use super::*;
-    use crate::geodesic::edge::{shortest_path, EdgeGraph};
-    #[test]
-    fn shorten_debug() {
-        let mesh = crate::shapes::perturbed_plane_grid(30, 30, 1.0, 1.0, 0.3, 11);
-        let input = shortest_path(&mesh, &EdgeGraph::new(&mesh), 31, 700).unwrap().to_surface_path();
-        let out = shorten(&mesh, &input);
-        let pts = &out.points;
-        for i in 1..pts.len() - 1 {
-            if let SurfacePoint::Vertex(v) = pts[i] {
-                let fan = Fan::new(&mesh, v).unwrap();
-                let a = fan.direction(&mesh, pts[i - 1]).unwrap();
-                let b = fan.direction(&mesh, pts[i + 1]).unwrap();
-                eprintln!("vertex {v} at {i}: total {} from {a} to {b} prev {:?} next {:?}", fan.total(), pts[i-1], pts[i+1]);
-            }
+        // Interior vertex 12 moved onto vertex 6 makes zero-length edges and flat faces.
+        let (mut positions, faces) = shapes::plane_grid(5, 5, 1.0, 1.0).into_parts();
+        positions[12] = positions[6];
+        let flat = TriMesh::new(positions, faces).unwrap();
+        for (a, b) in [(0, 35), (6, 12), (1, 30)] {
+            shorten_edge_path(&flat, a, b);
         }
     }
 }
