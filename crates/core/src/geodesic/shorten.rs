@@ -588,6 +588,27 @@ mod tests {
         }
     }
 
+    /// Every interior vertex the path passes has at least π on both sides (up to `1e-9`):
+    /// the path is locally shortest.
+    fn assert_locally_shortest(mesh: &TriMesh, path: &SurfacePath) {
+        for w in path.points.windows(3) {
+            let SurfacePoint::Vertex(v) = w[1] else {
+                continue;
+            };
+            if mesh.connectivity().is_boundary_vertex(v) {
+                continue;
+            }
+            let fan = Fan::new(mesh, v).unwrap();
+            let (a, b) = (fan.direction(mesh, w[0]), fan.direction(mesh, w[2]));
+            let sweep = (b.unwrap() - a.unwrap()).rem_euclid(fan.total());
+            let smaller = sweep.min(fan.total() - sweep);
+            assert!(
+                smaller >= std::f64::consts::PI - 1e-9,
+                "vertex {v}: {smaller}"
+            );
+        }
+    }
+
     /// The vertex nearest to `(x, y, 0)`.
     fn vertex_at(mesh: &TriMesh, x: f64, y: f64) -> u32 {
         let p = Vec3::new(x, y, 0.0);
@@ -659,6 +680,21 @@ mod tests {
                 error > -1e-9 && error < 1e-3,
                 "{a} -> {b}: relative error {error}"
             );
+        }
+    }
+
+    #[test]
+    fn shorten_on_a_torus_is_a_geodesic_no_shorter_than_exact() {
+        // Saddle vertices on the inner side: bends there are legitimate.
+        let mesh = shapes::torus(2.0, 0.7, 96, 48);
+        let mut solver = ExactSolver::new(&mesh).unwrap();
+        for (a, b) in [(0, 2000), (10, 3000), (100, 4567)] {
+            let exact = solver.distances(&[SurfacePoint::Vertex(a)]).get(b).unwrap();
+            let (before, path) = shorten_edge_path(&mesh, a, b);
+            let error = (path.length(&mesh) - exact) / exact;
+            println!("torus {a}->{b}: edge {before:.6} exact {exact:.6} rel. error {error:.2e}");
+            assert_locally_shortest(&mesh, &path);
+            assert!(error > -1e-9);
         }
     }
 
