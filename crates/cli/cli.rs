@@ -138,6 +138,10 @@ pub struct GeodesicArgs {
     /// Write the path(s): .json (`{"points", "length"}`), .obj (polyline) or .csv.
     #[arg(long)]
     pub path_out: Option<PathBuf>,
+    /// Keep the directions/heat paths as traced down the field (the paper's back-tracing)
+    /// instead of straightening them into locally shortest geodesics.
+    #[arg(long)]
+    pub no_shorten: bool,
     /// Print a JSON object instead of text.
     #[arg(long)]
     pub json: bool,

@@ -377,3 +377,39 @@ fn on_real_face_scans_directions_stay_within_a_percent_of_exact() {
         );
     }
 }
+
+#[test]
+fn straightened_paths_are_never_longer_and_reach_the_exact_length() {
+    let mesh = shapes::icosphere(1.0, 4);
+    let src = [SurfacePoint::Vertex(0)];
+    let mut exact = trimetric::geodesic::exact::ExactSolver::new(&mesh).unwrap();
+    exact.distances(&src);
+    for method in [
+        Method::Directions(DirectionOptions::default()),
+        Method::Heat(Default::default()),
+    ] {
+        for v in [300u32, 1200, 2000] {
+            let t = [SurfacePoint::Vertex(v)];
+            let raw = trimetric::geodesic::solve_unshortened(&mesh, &method, &src, &t).unwrap();
+            let g = solve(&mesh, &method, &src, &t).unwrap();
+            let (before, after) = (
+                raw.paths[0].as_ref().unwrap().length(&mesh),
+                g.paths[0].as_ref().unwrap().length(&mesh),
+            );
+            let truth = exact.distance_at(t[0]).unwrap();
+            assert!(
+                after <= before + 1e-12,
+                "{method:?} {v}: {after} > {before}"
+            );
+            assert!(
+                after >= truth * (1.0 - 1e-9),
+                "{method:?} {v}: shorter than exact"
+            );
+            assert!(
+                after <= truth * (1.0 + 2e-3),
+                "{method:?} {v}: {after} vs exact {truth}"
+            );
+            assert_eq!(g.paths[0].as_ref().unwrap().points.last(), Some(&src[0]));
+        }
+    }
+}

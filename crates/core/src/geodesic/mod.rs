@@ -21,7 +21,7 @@ pub mod shorten;
 mod solve;
 pub mod trace;
 
-pub use solve::{solve, Geodesics, Method};
+pub use solve::{solve, solve_unshortened, straighten, Geodesics, Method};
 
 use crate::mesh::TriMesh;
 use crate::surface_point::SurfacePoint;

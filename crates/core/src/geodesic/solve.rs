@@ -6,6 +6,7 @@ use crate::geodesic::edge::{self, EdgeGraph};
 use crate::geodesic::exact::ExactSolver;
 use crate::geodesic::heat::{HeatOptions, HeatSolver};
 use crate::geodesic::refine::SteinerGraph;
+use crate::geodesic::shorten::shorten;
 use crate::geodesic::trace::trace_path;
 use crate::geodesic::{DistanceField, SurfacePath};
 use crate::mesh::TriMesh;
@@ -66,7 +67,10 @@ pub struct Geodesics {
 /// Computes geodesic distances from `sources` (the distance to the nearest), and the paths to
 /// `targets`. With targets, methods restrict their work to the region that can hold a
 /// shortest path (the paper's Remark 1): edge search stops once the targets are settled, the
-/// direction method works inside the region bounded by the edge-path length.
+/// direction method works inside the region bounded by the edge-path length. Paths traced
+/// down the direction and heat fields are straightened into locally shortest geodesics
+/// ([`straighten`]); edge and refine paths stay what those baselines give, exact paths are
+/// geodesics already.
 ///
 /// ```
 /// use trimetric::geodesic::{solve, Method};
@@ -78,6 +82,29 @@ pub struct Geodesics {
 /// assert!(g.target_distances[0].unwrap() >= 2f64.sqrt() - 1e-12);
 /// ```
 pub fn solve(
+    mesh: &TriMesh,
+    method: &Method,
+    sources: &[SurfacePoint],
+    targets: &[SurfacePoint],
+) -> Result<Geodesics> {
+    let mut g = solve_unshortened(mesh, method, sources, targets)?;
+    if matches!(method, Method::Directions(_) | Method::Heat(_)) {
+        straighten(mesh, &mut g);
+    }
+    Ok(g)
+}
+
+/// Replaces each path by its locally shortest version ([`crate::geodesic::shorten`]), which
+/// is never longer.
+pub fn straighten(mesh: &TriMesh, g: &mut Geodesics) {
+    for p in g.paths.iter_mut().flatten() {
+        *p = shorten(mesh, p);
+    }
+}
+
+/// Like [`solve`], but the paths of the direction and heat methods are left as traced down
+/// their fields (the paper's back-tracing), not straightened.
+pub fn solve_unshortened(
     mesh: &TriMesh,
     method: &Method,
     sources: &[SurfacePoint],
