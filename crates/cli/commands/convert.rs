@@ -11,10 +11,5 @@ pub fn run(args: ConvertArgs, mut steps: Steps) -> Result<()> {
     let (mesh, attributes, _) = super::read(&args.input, &mut steps)?;
     super::write(&args.out, &[&args.input], &mesh, &attributes, &mut steps)?;
     drop(steps);
-    output::print(&format!(
-        "wrote {} ({} vertices, {} faces)\n",
-        args.out.output.display(),
-        mesh.vertex_count(),
-        mesh.face_count()
-    ))
+    output::print(&super::wrote(&args.out.output, &mesh))
 }

@@ -57,3 +57,13 @@ fn write(
         .0?;
     Ok(())
 }
+
+/// The line that reports a written mesh.
+fn wrote(path: &Path, mesh: &TriMesh) -> String {
+    format!(
+        "wrote {} ({} vertices, {} faces)\n",
+        path.display(),
+        mesh.vertex_count(),
+        mesh.face_count()
+    )
+}

@@ -18,10 +18,5 @@ pub fn run(args: ShapeArgs, mut steps: Steps) -> Result<()> {
     });
     super::write(&args.out, &[], &mesh, &VertexAttributes::none(), &mut steps)?;
     drop(steps);
-    output::print(&format!(
-        "wrote {} ({} vertices, {} faces)\n",
-        args.out.output.display(),
-        mesh.vertex_count(),
-        mesh.face_count()
-    ))
+    output::print(&super::wrote(&args.out.output, &mesh))
 }

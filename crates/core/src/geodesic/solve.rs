@@ -165,12 +165,24 @@ fn edge_geodesics(
 ) -> Geodesics {
     let stop = corner_vertices(mesh, targets);
     let (field, pred) = edge::dijkstra_tree(mesh, graph, sources, &stop);
+    graph_geodesics(mesh, field, &pred, SurfacePoint::Vertex, sources, targets)
+}
+
+/// Results of a graph search: paths along predecessors, and target distances equal to the
+/// path lengths (a point inside a face is reached through its best corner).
+fn graph_geodesics(
+    mesh: &TriMesh,
+    field: DistanceField,
+    pred: &[u32],
+    node: impl Fn(u32) -> SurfacePoint + Copy,
+    sources: &[SurfacePoint],
+    targets: &[SurfacePoint],
+) -> Geodesics {
     let paths = targets
         .iter()
-        .map(|&t| graph_path(mesh, &field, &pred, SurfacePoint::Vertex, sources, t))
+        .map(|&t| graph_path(mesh, &field, pred, node, sources, t))
         .collect();
     let mut g = finish(mesh, field, paths, sources, targets);
-    // Along edges, a point inside a face is reached through its best corner.
     g.target_distances = g
         .paths
         .iter()
@@ -332,17 +344,7 @@ fn refine_geodesics(
     let graph = SteinerGraph::new(mesh, steiner.max(1));
     let (field, pred) = graph.search(mesh, sources);
     let node = |n: u32| graph.surface_point(n);
-    let paths = targets
-        .iter()
-        .map(|&t| graph_path(mesh, &field, &pred, node, sources, t))
-        .collect();
-    let mut g = finish(mesh, field, paths, sources, targets);
-    g.target_distances = g
-        .paths
-        .iter()
-        .map(|p| p.as_ref().map(|p| p.length(mesh)))
-        .collect();
-    g
+    graph_geodesics(mesh, field, &pred, node, sources, targets)
 }
 
 fn finish(

@@ -184,13 +184,12 @@ pub(crate) fn write(
 mod tests {
     use super::*;
     use crate::error::{Error, Location};
-    use crate::io::text::testing::{assert_sane, shared_files, tetrahedron, token_soup};
+    use crate::io::text::testing::{
+        assert_sane, parse_error_text, shared_files, tetrahedron, token_soup,
+    };
 
     fn err(text: &str) -> String {
-        match parse(text.as_bytes()) {
-            Err(e @ Error::Parse(_)) => e.to_string(),
-            other => panic!("expected a parse error, got {other:?}"),
-        }
+        parse_error_text(parse(text.as_bytes()))
     }
 
     #[test]

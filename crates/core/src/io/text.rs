@@ -208,6 +208,14 @@ pub(crate) mod testing {
         prop::collection::vec(prop::sample::select(alphabet), 0..80).prop_map(|t| t.concat())
     }
 
+    /// The message of the parse error `result` must be.
+    pub(crate) fn parse_error_text(result: Result<Parsed>) -> String {
+        match result {
+            Err(e @ Error::Parse(_)) => e.to_string(),
+            other => panic!("expected a parse error, got {other:?}"),
+        }
+    }
+
     /// A parser's result is a parse error or data whose faces index existing vertices.
     pub(crate) fn assert_sane(result: Result<Parsed>) {
         match result {
