@@ -112,12 +112,13 @@ pub fn solve_unshortened(
 ) -> Result<Geodesics> {
     check_points(mesh, sources, "source")?;
     check_points(mesh, targets, "target")?;
-    let graph = EdgeGraph::new(mesh);
     let result = match *method {
         Method::Exact => exact_geodesics(mesh, sources, targets)?,
         Method::Heat(options) => heat_geodesics(mesh, options, sources, targets)?,
-        Method::Edge => edge_geodesics(mesh, &graph, sources, targets),
-        Method::Directions(options) => direction_geodesics(mesh, &graph, options, sources, targets),
+        Method::Edge => edge_geodesics(mesh, &EdgeGraph::new(mesh), sources, targets),
+        Method::Directions(options) => {
+            direction_geodesics(mesh, &EdgeGraph::new(mesh), options, sources, targets)
+        }
         Method::Refine { steiner } => refine_geodesics(mesh, steiner, sources, targets),
     };
     Ok(result)
