@@ -947,10 +947,4 @@ mod tests {
             }
         }
     }
-
-    #[test]
-    fn measure() {
-        let centre = 50 + 50 * 101;
-        let _ = centre;
-    }
 }
