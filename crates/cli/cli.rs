@@ -129,6 +129,10 @@ pub struct GeodesicArgs {
     /// Heat method: boundary condition of the heat flow.
     #[arg(long, value_enum, default_value_t = HeatBoundary::Average)]
     pub boundary: HeatBoundary,
+    /// Directions method: start from the exact distance within this many mean edge lengths of
+    /// the sources (0: the paper's start from the sources alone).
+    #[arg(long, default_value_t = 6.0)]
+    pub exact_start: f64,
     /// Refine method: Steiner points per edge.
     #[arg(long, default_value_t = 3)]
     pub steiner: u32,

@@ -144,6 +144,7 @@ fn method(args: &GeodesicArgs) -> Method {
         GeodesicMethod::Directions => Method::Directions(DirectionOptions {
             rings: args.rings,
             directions_per_edge: args.directions,
+            exact_start: args.exact_start,
         }),
         GeodesicMethod::Exact => Method::Exact,
         GeodesicMethod::Heat => Method::Heat(HeatOptions {

@@ -49,6 +49,7 @@ fn options(rings: u8) -> DirectionOptions {
     DirectionOptions {
         rings,
         directions_per_edge: None,
+        ..Default::default()
     }
 }
 

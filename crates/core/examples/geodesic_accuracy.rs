@@ -50,6 +50,7 @@ fn report(name: &str, mesh: &TriMesh, source: u32, truth: &[f64]) {
             DirectionOptions {
                 rings,
                 directions_per_edge: None,
+                ..Default::default()
             },
         );
         let tb = t.elapsed().as_secs_f64();
@@ -73,7 +74,7 @@ fn report(name: &str, mesh: &TriMesh, source: u32, truth: &[f64]) {
                 count += 1;
             }
         }
-        println!("{name:<28} {:>7} v  directions k={rings} mean {:.4}% max {:.4}%  build {tb:.3}s solve {ts:.3}s residual {:.1e}  paths {count}: mean {:.3}% max {:.3}%", mesh.vertex_count(), 100.0 * m, 100.0 * x, solver.fixed_point_residual(&d), 100.0 * mean / count.max(1) as f64, 100.0 * worst);
+        println!("{name:<28} {:>7} v  directions k={rings} mean {:.4}% max {:.4}%  build {tb:.3}s solve {ts:.3}s residual {:.1e}  paths {count}: mean {:.3}% max {:.3}%", mesh.vertex_count(), 100.0 * m, 100.0 * x, solver.fixed_point_residual(&src, &d), 100.0 * mean / count.max(1) as f64, 100.0 * worst);
     }
 }
 

@@ -40,6 +40,7 @@ fn directions(mesh: &TriMesh, rings: u8) -> DirectionSolver<'_> {
         DirectionOptions {
             rings,
             directions_per_edge: None,
+            ..Default::default()
         },
     )
 }
@@ -57,7 +58,7 @@ fn directions_k2_meets_the_accuracy_goal_and_converges_on_spheres() {
             let d = directions(mesh, 2).distances(&[SurfacePoint::Vertex(0)]);
             let (mean, max) = relative_errors(&d, &truth, 3.0 * mesh.mean_edge_length());
             assert!(mean < 0.005, "{subdivisions}: mean {mean}");
-            assert!(max < 0.05, "{subdivisions}: max {max}");
+            assert!(max < 0.03, "{subdivisions}: max {max}");
             assert!(mean < previous[kind], "error shrinks under refinement");
             previous[kind] = mean;
         }
@@ -131,33 +132,40 @@ fn the_label_setting_result_is_the_fixed_point_of_the_papers_iteration() {
     ] {
         for rings in 1..=3 {
             let solver = directions(&mesh, rings);
-            let d = solver.distances(&[SurfacePoint::Vertex(3)]);
-            let residual = solver.fixed_point_residual(&d);
+            let src = [SurfacePoint::Vertex(3)];
+            let d = solver.distances(&src);
+            let residual = solver.fixed_point_residual(&src, &d);
             assert!(residual <= 1e-12, "rings {rings}: residual {residual}");
         }
     }
 }
 
 #[test]
-fn sampled_directions_approach_the_continuous_limit() {
+fn sampled_directions_approach_the_continuous_limit_from_above() {
+    // Fewer directions can only give larger minima: the fields are ordered pointwise, and
+    // more samples come closer to the continuous limit.
     let mesh = shapes::icosphere(1.0, 4);
-    let truth = great_circle(&mesh, 0);
-    let h = mesh.mean_edge_length();
-    let err = |samples| {
-        let s = DirectionSolver::new(
-            &mesh,
-            DirectionOptions {
-                rings: 2,
-                directions_per_edge: samples,
-            },
-        );
-        relative_errors(&s.distances(&[SurfacePoint::Vertex(0)]), &truth, 3.0 * h).0
+    let field = |samples| {
+        let options = DirectionOptions {
+            rings: 2,
+            directions_per_edge: samples,
+            ..Default::default()
+        };
+        DirectionSolver::new(&mesh, options).distances(&[SurfacePoint::Vertex(0)])
     };
-    let (one, eight, exact) = (err(Some(1)), err(Some(8)), err(None));
-    assert!(
-        one > eight && eight >= exact * 0.999,
-        "{one} {eight} {exact}"
-    );
+    let (one, eight, limit) = (field(Some(1)), field(Some(8)), field(None));
+    let gap = |a: &DistanceField, b: &DistanceField| -> f64 {
+        a.as_slice()
+            .iter()
+            .zip(b.as_slice())
+            .map(|(x, y)| x - y)
+            .sum::<f64>()
+    };
+    for v in 0..mesh.vertex_count() {
+        let (l, e, o) = (limit.as_slice()[v], eight.as_slice()[v], one.as_slice()[v]);
+        assert!(l <= e + 1e-12 && e <= o + 1e-12, "vertex {v}: {l} {e} {o}");
+    }
+    assert!(gap(&eight, &limit) < 0.2 * gap(&one, &limit));
 }
 
 #[test]
