@@ -96,26 +96,28 @@ fn report_scan(path: &str, source: u32) {
     );
 }
 
+/// Great-circle distance from vertex 0 on a unit sphere.
+fn great_circle(mesh: &TriMesh) -> Vec<f64> {
+    let p0 = mesh.position(0);
+    mesh.positions()
+        .iter()
+        .map(|p| p.dot(p0).clamp(-1.0, 1.0).acos())
+        .collect()
+}
+
 fn main() {
     report_scan("../shared/data/faces/facefuns_f26.ply", 100);
     report_scan("../shared/data/faces/stfaces_neutral.ply", 1000);
     for s in [5, 6] {
         let mesh = shapes::icosphere(1.0, s);
-        let p0 = mesh.position(0);
-        let truth: Vec<f64> = mesh
-            .positions()
-            .iter()
-            .map(|p| p.dot(p0).clamp(-1.0, 1.0).acos())
-            .collect();
-        report(&format!("icosphere {s}"), &mesh, 0, &truth);
+        report(&format!("icosphere {s}"), &mesh, 0, &great_circle(&mesh));
         let mesh = shapes::jittered_sphere(1.0, s, 0.3, 1);
-        let p0 = mesh.position(0);
-        let truth: Vec<f64> = mesh
-            .positions()
-            .iter()
-            .map(|p| p.dot(p0).clamp(-1.0, 1.0).acos())
-            .collect();
-        report(&format!("jittered sphere {s}"), &mesh, 0, &truth);
+        report(
+            &format!("jittered sphere {s}"),
+            &mesh,
+            0,
+            &great_circle(&mesh),
+        );
     }
     for n in [100, 200] {
         let mesh = shapes::perturbed_plane_grid(n, n, 1.0, 1.0, 0.3, 3);
