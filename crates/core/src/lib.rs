@@ -29,6 +29,7 @@
 //! assert_eq!(report.euler_characteristic, 2);
 //! ```
 
+pub mod curvature;
 pub mod error;
 pub mod geodesic;
 pub mod geometry;

@@ -6,6 +6,7 @@
 //! neighbours, its spokes and the rim edges opposite to it. Curvature by normal sections
 //! intersects cutting planes with these edges.
 
+use crate::math::Vec3;
 use crate::mesh::Connectivity;
 
 /// A ring cluster around a centre vertex. Reuse one value across calls to avoid allocation.
@@ -57,44 +58,92 @@ impl ClusterBuilder {
 
     /// Fills `out` with the cluster of order `order` (≥ 1) around `center`.
     pub fn build(&mut self, conn: &Connectivity, center: u32, order: u8, out: &mut RingCluster) {
-        self.next_stamp();
-        let s = self.stamp;
-        out.vertices.clear();
-        out.rings.clear();
-        out.faces.clear();
-        out.edges.clear();
-        self.vertex_stamp[center as usize] = s;
-        out.vertices.push(center);
-        out.rings.push(0);
+        self.start(center, out);
         let mut ring_start = 0;
         for ring in 0..order {
             let ring_end = out.vertices.len();
             for i in ring_start..ring_end {
-                let v = out.vertices[i];
-                for &h in conn.outgoing(v) {
-                    let f = conn.face(h);
-                    if self.face_stamp[f as usize] == s {
-                        continue;
-                    }
-                    self.face_stamp[f as usize] = s;
-                    out.faces.push(f);
-                    for g in [h, conn.next(h), conn.prev(h)] {
-                        let w = conn.origin(g);
-                        if self.vertex_stamp[w as usize] != s {
-                            self.vertex_stamp[w as usize] = s;
-                            out.vertices.push(w);
-                            out.rings.push(ring + 1);
-                        }
-                        if let Some(e) = conn.edge(g) {
-                            if self.edge_stamp[e as usize] != s {
-                                self.edge_stamp[e as usize] = s;
-                                out.edges.push(e);
-                            }
-                        }
+                self.add_star(conn, out.vertices[i], ring + 1, out);
+            }
+            ring_start = ring_end;
+        }
+    }
+
+    /// Fills `out` with the ball cluster of `radius` around `center`: the faces incident to
+    /// the vertices that lie within Euclidean distance `radius` of the centre and are
+    /// connected to it through such vertices (always at least the order-1 cluster).
+    /// Neighbourhoods of a fixed size, not a fixed ring count, suit irregular meshes.
+    /// `rings` holds breadth-first hop counts.
+    ///
+    /// ```
+    /// use trimetric::shapes;
+    /// use trimetric::mesh::{ClusterBuilder, RingCluster};
+    /// let mesh = shapes::plane_grid(21, 21, 2.0, 2.0); // spacing 0.1
+    /// let conn = mesh.connectivity();
+    /// let mut builder = ClusterBuilder::new(conn);
+    /// let (mut ball, mut ring) = (RingCluster::default(), RingCluster::default());
+    /// builder.build_ball(conn, mesh.positions(), 220, 0.25, &mut ball);
+    /// builder.build(conn, 220, 3, &mut ring);
+    /// assert!(ball.vertices.len() > 13 && ball.vertices.len() < ring.vertices.len());
+    /// ```
+    pub fn build_ball(
+        &mut self,
+        conn: &Connectivity,
+        positions: &[Vec3],
+        center: u32,
+        radius: f64,
+        out: &mut RingCluster,
+    ) {
+        self.start(center, out);
+        let c = positions[center as usize];
+        let r2 = radius * radius;
+        let mut i = 0;
+        while i < out.vertices.len() {
+            let v = out.vertices[i];
+            if i == 0 || (positions[v as usize] - c).norm_squared() <= r2 {
+                let hops = out.rings[i].saturating_add(1);
+                self.add_star(conn, v, hops, out);
+            }
+            i += 1;
+        }
+    }
+
+    fn start(&mut self, center: u32, out: &mut RingCluster) {
+        self.next_stamp();
+        out.vertices.clear();
+        out.rings.clear();
+        out.faces.clear();
+        out.edges.clear();
+        self.vertex_stamp[center as usize] = self.stamp;
+        out.vertices.push(center);
+        out.rings.push(0);
+    }
+
+    /// Adds the faces around `v` that are not in `out` yet, with their new vertices (at ring
+    /// `ring`) and edges.
+    fn add_star(&mut self, conn: &Connectivity, v: u32, ring: u8, out: &mut RingCluster) {
+        let s = self.stamp;
+        for &h in conn.outgoing(v) {
+            let f = conn.face(h);
+            if self.face_stamp[f as usize] == s {
+                continue;
+            }
+            self.face_stamp[f as usize] = s;
+            out.faces.push(f);
+            for g in [h, conn.next(h), conn.prev(h)] {
+                let w = conn.origin(g);
+                if self.vertex_stamp[w as usize] != s {
+                    self.vertex_stamp[w as usize] = s;
+                    out.vertices.push(w);
+                    out.rings.push(ring);
+                }
+                if let Some(e) = conn.edge(g) {
+                    if self.edge_stamp[e as usize] != s {
+                        self.edge_stamp[e as usize] = s;
+                        out.edges.push(e);
                     }
                 }
             }
-            ring_start = ring_end;
         }
     }
 
