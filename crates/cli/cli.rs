@@ -31,6 +31,51 @@ pub enum Command {
     Shape(ShapeArgs),
     /// Geodesic distances from sources, and shortest paths to targets.
     Geodesic(GeodesicArgs),
+    /// Principal curvatures, mean and Gaussian curvature, and convex/concave/saddle classes
+    /// per vertex.
+    #[command(visible_alias = "classify")]
+    Curvature(CurvatureArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct CurvatureArgs {
+    /// Mesh file.
+    pub mesh: PathBuf,
+    /// Estimator.
+    #[arg(long, value_enum, default_value_t = CurvatureMethod::SectionsFit)]
+    pub method: CurvatureMethod,
+    /// Neighbourhood: ring cluster of this order (sections default 3; sections-fit default:
+    /// a radius adapted to the mesh's noise).
+    #[arg(long, conflicts_with = "radius")]
+    pub rings: Option<u8>,
+    /// Neighbourhood: ball of this radius, in the mesh's units.
+    #[arg(long)]
+    pub radius: Option<f64>,
+    /// Polynomial degree of the fits (sections 2..5, default 2; sections-fit default 4).
+    #[arg(long)]
+    pub degree: Option<u8>,
+    /// Number of cutting planes over [0, π) (sections default 36, sections-fit 18).
+    #[arg(long)]
+    pub angles: Option<u16>,
+    /// Curvatures below this magnitude count as flat (default: 0.5 / bounding-box diagonal).
+    #[arg(long)]
+    pub flat: Option<f64>,
+    /// Write per-vertex values: .csv (`vertex,k1,k2,mean,gauss,d1x,...,d2z,class,flag`) or
+    /// .ply (the same as vertex properties, coloured by class).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Print a JSON summary instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum CurvatureMethod {
+    /// The paper's normal sections: max/min of the section curvatures.
+    Sections,
+    /// Normal sections with Euler's formula fitted to all of them, normal refinement, chord
+    /// correction and a noise-adapted radius (our successor).
+    SectionsFit,
 }
 
 #[derive(Debug, Args)]

@@ -1,6 +1,7 @@
 //! One module per subcommand, plus the pieces they share.
 
 mod convert;
+mod curvature;
 mod demo;
 mod geodesic;
 mod info;
@@ -26,6 +27,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Demo(a) => demo::run(a, steps),
         Command::Shape(a) => shape::run(a, steps),
         Command::Geodesic(a) => geodesic::run(a, steps),
+        Command::Curvature(a) => curvature::run(a, steps),
     }
 }
 

@@ -32,6 +32,22 @@ impl Frame {
         }
     }
 
+    /// The frame whose normal is tilted to the plane `h = g · (u, v)` fitted in this frame,
+    /// with `e1` kept as close as possible to this frame's `e1`.
+    pub fn tilted(&self, g: [f64; 2]) -> Frame {
+        let Some(n) = (self.n - self.e1 * g[0] - self.e2 * g[1]).normalized() else {
+            return *self;
+        };
+        match (self.e1 - n * self.e1.dot(n)).normalized() {
+            Some(e1) => Frame {
+                e1,
+                e2: n.cross(e1),
+                n,
+            },
+            None => Frame::from_normal(n),
+        }
+    }
+
     /// Coordinates `(u, v, h)` of `d` (a vector from the frame's origin) in the frame.
     pub fn local(&self, d: Vec3) -> [f64; 3] {
         [d.dot(self.e1), d.dot(self.e2), d.dot(self.n)]

@@ -37,6 +37,11 @@ impl<const MAX: usize> Lsq<MAX> {
         *self = Self::new(n);
     }
 
+    /// Number of unknowns.
+    pub fn unknowns(&self) -> usize {
+        self.n
+    }
+
     /// Number of rows added so far.
     pub fn rows(&self) -> usize {
         self.rows

@@ -1,0 +1,210 @@
+//! `trimetric curvature` (alias `classify`): principal curvatures and classes per vertex.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{bail, Result};
+use serde_json::json;
+use trimetric::curvature::{
+    self, default_flat_threshold, export, Class, CurvatureField, Flags, Method, Neighbourhood,
+    SectionsFitOptions, SectionsOptions,
+};
+use trimetric::io;
+use trimetric::TriMesh;
+
+use crate::cli::{CurvatureArgs, CurvatureMethod};
+use crate::output;
+use crate::progress::Steps;
+
+/// Percentiles reported for `k1` and `k2`.
+const PERCENTILES: [f64; 7] = [1.0, 5.0, 25.0, 50.0, 75.0, 95.0, 99.0];
+
+pub fn run(args: CurvatureArgs, mut steps: Steps) -> Result<()> {
+    if let Some(out) = &args.output {
+        io::atomic::refuse_overwrite(out, &[&args.mesh])?;
+        output_kind(out)?;
+    }
+    let (mesh, _, _) = super::read(&args.mesh, &mut steps)?;
+    let method = method(&args)?;
+    let flat = match args.flat {
+        Some(t) if t >= 0.0 && t.is_finite() => t,
+        Some(t) => bail!("--flat must be a non-negative number, got {t}"),
+        None => default_flat_threshold(mesh.bounding_box().map_or(0.0, |b| b.diagonal())),
+    };
+    let started = Instant::now();
+    let (field, _) = steps.run("estimating curvature", || {
+        curvature::estimate(&mesh, &method)
+    });
+    let field = field?;
+    let seconds = started.elapsed().as_secs_f64();
+    if let Some(out) = &args.output {
+        steps
+            .run(&format!("writing {}", out.display()), || {
+                write(out, &mesh, &field, flat)
+            })
+            .0?;
+    }
+    drop(steps);
+    let summary = summary(&method, &field, flat, seconds);
+    if args.json {
+        return output::print_json(&summary);
+    }
+    output::print(&text(&summary, &args)?)
+}
+
+/// The method with its options from the command line.
+fn method(args: &CurvatureArgs) -> Result<Method> {
+    let neighbourhood = match (args.rings, args.radius) {
+        (Some(k), _) => Some(Neighbourhood::Rings(k)),
+        (_, Some(r)) => Some(Neighbourhood::Radius(r)),
+        _ => None,
+    };
+    if let Some(d) = args.degree {
+        if !(2..=curvature::MAX_DEGREE).contains(&d) {
+            bail!("--degree must be 2..={}, got {d}", curvature::MAX_DEGREE);
+        }
+    }
+    if args.angles.is_some_and(|a| a < 3) {
+        bail!("--angles must be at least 3");
+    }
+    Ok(match args.method {
+        CurvatureMethod::Sections => {
+            let d = SectionsOptions::default();
+            Method::Sections(SectionsOptions {
+                neighbourhood: neighbourhood.unwrap_or(d.neighbourhood),
+                degree: args.degree.unwrap_or(d.degree),
+                angles: args.angles.unwrap_or(d.angles),
+                ..d
+            })
+        }
+        CurvatureMethod::SectionsFit => {
+            let d = SectionsFitOptions::default();
+            Method::SectionsFit(SectionsFitOptions {
+                neighbourhood,
+                degree: args.degree.unwrap_or(d.degree),
+                angles: args.angles.unwrap_or(d.angles),
+                ..d
+            })
+        }
+    })
+}
+
+/// The two kinds of curvature file.
+enum OutputKind {
+    Csv,
+    Ply,
+}
+
+/// Which file kind `path` asks for.
+fn output_kind(path: &Path) -> Result<OutputKind> {
+    let is_csv = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
+    match io::Format::from_path(path) {
+        Some(io::Format::Ply) => Ok(OutputKind::Ply),
+        _ if is_csv => Ok(OutputKind::Csv),
+        _ => bail!("{}: curvature is written as .csv or .ply", path.display()),
+    }
+}
+
+fn write(path: &Path, mesh: &TriMesh, field: &CurvatureField, flat: f64) -> Result<()> {
+    match output_kind(path)? {
+        OutputKind::Ply => io::write(
+            path,
+            mesh,
+            &export::vertex_attributes(field, flat),
+            io::Encoding::Binary,
+        )?,
+        OutputKind::Csv => io::csv::write_with_text(
+            path,
+            &export::numeric_columns(field),
+            &export::text_columns(field, flat),
+        )?,
+    }
+    Ok(())
+}
+
+/// The JSON summary (also the source of the text report).
+fn summary(method: &Method, field: &CurvatureField, flat: f64, seconds: f64) -> serde_json::Value {
+    let values: Vec<_> = field.values.iter().flatten().collect();
+    let percentiles = |pick: fn(&curvature::VertexCurvature) -> f64| {
+        let mut v: Vec<f64> = values.iter().map(|c| pick(c)).collect();
+        v.sort_by(f64::total_cmp);
+        let at = |p: f64| {
+            (!v.is_empty()).then(|| v[((p / 100.0) * (v.len() - 1) as f64).round() as usize])
+        };
+        PERCENTILES
+            .iter()
+            .map(|&p| (format!("p{p}"), json!(at(p))))
+            .collect::<serde_json::Map<_, _>>()
+    };
+    let counts = field.class_counts(flat);
+    let classes: serde_json::Map<_, _> = Class::ALL
+        .iter()
+        .map(|c| (c.name().to_owned(), json!(counts[*c as usize])))
+        .collect();
+    let flagged = |f: Flags| field.flags.iter().filter(|g| g.contains(f)).count();
+    json!({
+        "method": method.name(),
+        "options": method,
+        "vertices": field.len(),
+        "missing": field.missing_count(),
+        "k1": percentiles(|c| c.k1),
+        "k2": percentiles(|c| c.k2),
+        "classes": classes,
+        "flat_threshold": flat,
+        "flags": {
+            "boundary": flagged(Flags::BOUNDARY),
+            "truncated": flagged(Flags::TRUNCATED),
+            "few_points": flagged(Flags::FEW_POINTS),
+        },
+        "seconds": seconds,
+    })
+}
+
+fn text(summary: &serde_json::Value, args: &CurvatureArgs) -> Result<String> {
+    let mut s = String::new();
+    writeln!(
+        s,
+        "method {}  vertices {}  missing {}  ({:.3} s)",
+        summary["method"].as_str().unwrap_or(""),
+        summary["vertices"],
+        summary["missing"],
+        summary["seconds"].as_f64().unwrap_or(0.0)
+    )?;
+    for k in ["k1", "k2"] {
+        let p = |name: &str| {
+            summary[k][name]
+                .as_f64()
+                .map_or("-".into(), |v| format!("{v:.4}"))
+        };
+        writeln!(
+            s,
+            "  {k}: p5 {}  median {}  p95 {}",
+            p("p5"),
+            p("p50"),
+            p("p95")
+        )?;
+    }
+    let classes = &summary["classes"];
+    writeln!(
+        s,
+        "  classes (flat below {:.3e}): convex {}  concave {}  saddle {}  flat {}",
+        summary["flat_threshold"].as_f64().unwrap_or(0.0),
+        classes["convex"],
+        classes["concave"],
+        classes["saddle"],
+        classes["flat"]
+    )?;
+    let flags = &summary["flags"];
+    writeln!(
+        s,
+        "  flagged: boundary {}  truncated neighbourhood {}  few points {}",
+        flags["boundary"], flags["truncated"], flags["few_points"]
+    )?;
+    if let Some(out) = &args.output {
+        writeln!(s, "wrote {}", out.display())?;
+    }
+    Ok(s)
+}

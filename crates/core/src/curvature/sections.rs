@@ -1,0 +1,583 @@
+//! Principal curvatures by normal sections: the paper's method and its stronger successor.
+//!
+//! Both cut the neighbourhood of a vertex with planes through the vertex normal at `angles`
+//! rotation angles over `[0, π)`, intersect each plane with the EDGES of the neighbourhood
+//! (the paper's "ring cluster"), and fit a weighted least-squares polynomial
+//! `y = a0 + a1 x + … + a_d x^d` to the intersection points in the plane's 2-D frame (`x` the
+//! signed distance along the plane's tangent direction, on both sides of the vertex, `y` the
+//! height along the normal). The normal curvature of the section is
+//! `k = −2 a2 / (1 + a1²)^{3/2}` (our sign convention: positive bends away from the normal).
+//!
+//! - [`SectionsOptions`], the paper as written: the vertex itself is a point of every
+//!   section, and `k1`, `k2` are the maximum and minimum of the sampled `k(θ)`, with the
+//!   directions of the planes where they occur.
+//! - [`SectionsFitOptions`], the successor: Euler's formula
+//!   `k(θ) = k1 cos²(θ − φ) + k2 sin²(θ − φ)` fitted to all sections at once (a linear
+//!   least-squares fit of the second fundamental form, robust where max/min of noisy
+//!   samples is biased), the normal re-estimated from the fitted slopes `a1(θ)`, the chord
+//!   bias of edge points corrected by the first pass's curvature, and the neighbourhood a
+//!   ball of fixed radius rather than a ring count.
+//!
+//! Weights are Gaussian in the in-plane distance, `w = exp(−2 x² / ρ²)` with `ρ` the largest
+//! `|x|` over the vertex's samples (`w = e⁻² ≈ 0.14` at the rim).
+
+use std::f64::consts::PI;
+
+use super::field::{CurvatureField, Flags, VertexCurvature};
+use super::frame::Frame;
+use super::lsq::Lsq;
+use super::{boundary_flags, map_vertices, per_vertex, Neighbourhood};
+use crate::geometry::NormalWeighting;
+use crate::math::Vec3;
+use crate::mesh::{ClusterBuilder, RingCluster, TriMesh};
+
+/// Highest polynomial degree a section fit accepts.
+pub const MAX_DEGREE: u8 = 5;
+
+/// Options of the paper's normal-section method.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct SectionsOptions {
+    /// Neighbourhood whose edges the planes cut (the paper uses ring clusters of order 1–3).
+    pub neighbourhood: Neighbourhood,
+    /// Polynomial degree of each section fit, 2..=5.
+    pub degree: u8,
+    /// Number of cutting planes over `[0, π)`.
+    pub angles: u16,
+    /// How the vertex normal is averaged from the adjacent face normals.
+    pub normal: NormalWeighting,
+}
+
+impl Default for SectionsOptions {
+    /// Three rings, degree 2, 36 planes, angle-weighted normals.
+    fn default() -> Self {
+        SectionsOptions {
+            neighbourhood: Neighbourhood::Rings(3),
+            degree: 2,
+            angles: 36,
+            normal: NormalWeighting::Angle,
+        }
+    }
+}
+
+/// Options of the successor method (Euler-formula fit over all sections).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct SectionsFitOptions {
+    /// Neighbourhood whose edges the planes cut; `None` (the default) adapts a ball radius per
+    /// vertex to the mesh's estimated noise and the vertex's curvature (see [`adaptive_radii`]).
+    pub neighbourhood: Option<Neighbourhood>,
+    /// Polynomial degree of each section fit, 2..=5.
+    pub degree: u8,
+    /// Number of cutting planes over `[0, π)`.
+    pub angles: u16,
+    /// How the first vertex normal is averaged from the adjacent face normals.
+    pub normal: NormalWeighting,
+    /// Re-estimate the normal from the fitted slopes and cut again.
+    pub refine_normal: bool,
+    /// Lift edge points from their chord onto the surface using the first pass's curvature.
+    pub chord_correction: bool,
+}
+
+impl Default for SectionsFitOptions {
+    /// Adaptive radius, degree 4, 18 planes, angle-weighted first normal, normal refinement and
+    /// chord correction on.
+    fn default() -> Self {
+        SectionsFitOptions {
+            neighbourhood: None,
+            degree: 4,
+            angles: 18,
+            normal: NormalWeighting::Angle,
+            refine_normal: true,
+            chord_correction: true,
+        }
+    }
+}
+
+/// How the sampled section curvatures become principal curvatures.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Combine {
+    /// The paper: max and min over the planes.
+    MaxMin,
+    /// Euler's formula fitted to all planes.
+    Euler,
+}
+
+/// Where each vertex's neighbourhood comes from.
+#[derive(Clone, Copy, Debug)]
+enum Region<'a> {
+    Same(Neighbourhood),
+    /// A ball radius per vertex.
+    Radii(&'a [f64]),
+}
+
+/// The engine's settings, shared by both methods.
+#[derive(Clone, Copy, Debug)]
+struct Recipe<'a> {
+    region: Region<'a>,
+    degree: usize,
+    planes: usize,
+    normal: NormalWeighting,
+    combine: Combine,
+    include_vertex: bool,
+    refine_normal: bool,
+    chord_correction: bool,
+    /// Lower the degree of planes with few points to keep two points per unknown.
+    adapt_degree: bool,
+    /// The second pass (normal refinement, chord correction) runs only where the samples
+    /// span less than this (in mesh units): beyond, noise dominates both effects.
+    second_pass_below: f64,
+}
+
+impl From<&SectionsOptions> for Recipe<'_> {
+    fn from(o: &SectionsOptions) -> Self {
+        Recipe {
+            region: Region::Same(o.neighbourhood),
+            degree: o.degree.clamp(2, MAX_DEGREE) as usize,
+            planes: o.angles.max(2) as usize,
+            normal: o.normal,
+            combine: Combine::MaxMin,
+            include_vertex: true,
+            refine_normal: false,
+            chord_correction: false,
+            adapt_degree: false,
+            second_pass_below: 0.0,
+        }
+    }
+}
+
+impl Recipe<'_> {
+    /// The successor's recipe over `region`.
+    fn fit<'a>(o: &SectionsFitOptions, region: Region<'a>, mean_edge: f64) -> Recipe<'a> {
+        Recipe {
+            region,
+            degree: o.degree.clamp(2, MAX_DEGREE) as usize,
+            planes: o.angles.max(2) as usize,
+            normal: o.normal,
+            combine: Combine::Euler,
+            include_vertex: true,
+            refine_normal: o.refine_normal,
+            chord_correction: o.chord_correction,
+            adapt_degree: true,
+            second_pass_below: SECOND_PASS_RADIUS_EDGES * mean_edge,
+        }
+    }
+}
+
+/// The paper's normal-section estimate for every vertex.
+pub(crate) fn estimate_sections(mesh: &TriMesh, options: &SectionsOptions) -> CurvatureField {
+    run(mesh, Recipe::from(options))
+}
+
+/// The successor's estimate for every vertex.
+pub(crate) fn estimate_sections_fit(
+    mesh: &TriMesh,
+    options: &SectionsFitOptions,
+) -> CurvatureField {
+    let h = mesh.mean_edge_length();
+    match options.neighbourhood {
+        Some(n) => run(mesh, Recipe::fit(options, Region::Same(n), h)),
+        None => {
+            let radii = adaptive_radii(mesh);
+            run(mesh, Recipe::fit(options, Region::Radii(&radii), h))
+        }
+    }
+}
+
+fn run(mesh: &TriMesh, recipe: Recipe) -> CurvatureField {
+    let normals = mesh.vertex_normals(recipe.normal);
+    per_vertex(
+        mesh,
+        || Scratch::new(mesh, recipe.planes),
+        |scratch, v| estimate_vertex(mesh, &normals, &recipe, scratch, v),
+    )
+}
+
+/// Smallest adaptive radius, in mean edge lengths: below it sections meet too few edges.
+const MIN_RADIUS_EDGES: f64 = 3.0;
+/// Largest adaptive radius, in mean edge lengths.
+const MAX_RADIUS_EDGES: f64 = 12.0;
+/// Sample spread, in mean edge lengths, beyond which the second pass is skipped.
+const SECOND_PASS_RADIUS_EDGES: f64 = 6.0;
+/// Radius of the pilot estimate that measures each vertex's curvature, in mean edge lengths.
+const PILOT_RADIUS_EDGES: f64 = 6.0;
+
+/// Per-vertex ball radii that balance noise against the bias of the fit.
+///
+/// For a section fit over radius `ρ` on a mesh of edge length `h` with noise `σ` along the
+/// normal, the curvature's noise error scales as `σ h / ρ³` while the truncation bias of the
+/// polynomial grows with `κρ`; the optimum is `ρ = c (σ h)^{1/5} κ^{−3/5}`. `σ` is
+/// [`estimate_noise`], `κ` the curvedness of a degree-2 pilot estimate over 6 edge lengths,
+/// `c = 3.3` (calibrated on tori and spheres at 10k–160k vertices), and `ρ` is clamped to
+/// 3–12 mean edge lengths.
+pub fn adaptive_radii(mesh: &TriMesh) -> Vec<f64> {
+    let h = mesh.mean_edge_length();
+    let sigma = estimate_noise(mesh);
+    let pilot_options = SectionsFitOptions {
+        neighbourhood: Some(Neighbourhood::Radius(PILOT_RADIUS_EDGES * h)),
+        degree: 2,
+        ..SectionsFitOptions::default()
+    };
+    let pilot = estimate_sections_fit(mesh, &pilot_options);
+    pilot
+        .values
+        .iter()
+        .map(|c| {
+            let kappa = c.map_or(0.0, |c| c.curvedness());
+            let rho = 3.3 * (sigma * h).powf(0.2) * kappa.powf(-0.6);
+            if rho.is_finite() {
+                rho.clamp(MIN_RADIUS_EDGES * h, MAX_RADIUS_EDGES * h)
+            } else {
+                MAX_RADIUS_EDGES * h
+            }
+        })
+        .collect()
+}
+
+/// Robust estimate of the noise along the normal (standard deviation, mesh units): the
+/// median distance of each vertex from the section fits through its 2-ring neighbours (the
+/// vertex itself left out), scaled by 1.4826 for a Gaussian.
+pub fn estimate_noise(mesh: &TriMesh) -> f64 {
+    let recipe = Recipe {
+        region: Region::Same(Neighbourhood::Rings(2)),
+        degree: 2,
+        planes: 12,
+        normal: NormalWeighting::Angle,
+        combine: Combine::Euler,
+        include_vertex: false,
+        refine_normal: false,
+        chord_correction: true,
+        adapt_degree: false,
+        second_pass_below: 0.0,
+    };
+    let normals = mesh.vertex_normals(recipe.normal);
+    let mut offsets: Vec<f64> = map_vertices(
+        mesh.vertex_count(),
+        || Scratch::new(mesh, recipe.planes),
+        |s, v| vertex_offset(mesh, &normals, &recipe, s, v),
+    )
+    .into_iter()
+    .flatten()
+    .collect();
+    if offsets.is_empty() {
+        return 0.0;
+    }
+    let mid = offsets.len() / 2;
+    let (_, median, _) = offsets.select_nth_unstable_by(mid, f64::total_cmp);
+    1.4826 * *median
+}
+
+/// |height of the vertex above the chord-corrected section fits of its neighbours|.
+fn vertex_offset(
+    mesh: &TriMesh,
+    normals: &[Vec3],
+    recipe: &Recipe,
+    s: &mut Scratch,
+    v: u32,
+) -> Option<f64> {
+    let conn = mesh.connectivity();
+    if conn.is_boundary_vertex(v) || normals[v as usize] == Vec3::ZERO {
+        return None;
+    }
+    recipe.gather(mesh, &mut s.builder, v, &mut s.cluster);
+    let frame = Frame::from_normal(normals[v as usize]);
+    sample_sections(mesh, v, &frame, s);
+    fit_sections(recipe, s, None);
+    let form = euler_fit(&s.sections)?.form;
+    fit_sections(recipe, s, Some(form));
+    let weight: f64 = s.sections.iter().map(|c| c.weight).sum();
+    let offset: f64 = s.sections.iter().map(|c| c.weight * c.offset).sum();
+    (weight > 0.0).then(|| (offset / weight).abs())
+}
+
+impl Recipe<'_> {
+    /// Fills `out` with the neighbourhood of `v`.
+    fn gather(&self, mesh: &TriMesh, builder: &mut ClusterBuilder, v: u32, out: &mut RingCluster) {
+        match self.region {
+            Region::Same(n) => n.gather(mesh, builder, v, out),
+            Region::Radii(r) => Neighbourhood::Radius(r[v as usize]).gather(mesh, builder, v, out),
+        }
+    }
+}
+
+/// One intersection of a cutting plane with an edge.
+#[derive(Clone, Copy, Debug)]
+struct Sample {
+    plane: u16,
+    /// Signed distance along the plane's tangent direction.
+    x: f64,
+    /// Height along the normal.
+    y: f64,
+    /// `t (1 − t) |e|² / 2`: the chord's sagitta per unit curvature at the point.
+    sag: f64,
+    /// `cos 2ψ`, `sin 2ψ` of the edge's tangent direction `ψ`.
+    c2: f64,
+    s2: f64,
+}
+
+/// Per-thread buffers.
+struct Scratch {
+    builder: ClusterBuilder,
+    cluster: RingCluster,
+    samples: Vec<Sample>,
+    /// `(u, v, h, atan2(v, u))` of each cluster vertex in the current frame.
+    local: Vec<[f64; 4]>,
+    /// Position of a vertex in the cluster's vertex list (valid for cluster vertices only).
+    slot: Vec<u32>,
+    /// `(sin θ, cos θ)` of each plane.
+    trig: Vec<(f64, f64)>,
+    fits: Vec<Lsq<{ MAX_DEGREE as usize + 1 }>>,
+    /// Samples per plane.
+    counts: Vec<u32>,
+    sections: Vec<Section>,
+}
+
+impl Scratch {
+    fn new(mesh: &TriMesh, planes: usize) -> Self {
+        Scratch {
+            builder: ClusterBuilder::new(mesh.connectivity()),
+            cluster: RingCluster::default(),
+            samples: Vec::new(),
+            local: Vec::new(),
+            slot: vec![0; mesh.vertex_count()],
+            trig: (0..planes)
+                .map(|i| (i as f64 * PI / planes as f64).sin_cos())
+                .collect(),
+            fits: vec![Lsq::new(0); planes],
+            counts: vec![0; planes],
+            sections: Vec::with_capacity(planes),
+        }
+    }
+}
+
+/// The fitted curve of one plane at the vertex.
+#[derive(Clone, Copy, Debug)]
+struct Section {
+    theta: f64,
+    /// Normal curvature at the vertex.
+    k: f64,
+    /// Slope `a1` at the vertex.
+    slope: f64,
+    /// Height `a0` of the curve at the vertex.
+    offset: f64,
+    /// Total weight of the plane's points.
+    weight: f64,
+}
+
+fn estimate_vertex(
+    mesh: &TriMesh,
+    normals: &[Vec3],
+    recipe: &Recipe,
+    s: &mut Scratch,
+    v: u32,
+) -> (Option<VertexCurvature>, Flags) {
+    recipe.gather(mesh, &mut s.builder, v, &mut s.cluster);
+    let mut flags = boundary_flags(mesh, v, &s.cluster);
+    let normal = normals[v as usize];
+    if normal == Vec3::ZERO {
+        return (None, flags);
+    }
+    let mut frame = Frame::from_normal(normal);
+    let mut form = None;
+    let mut passes = 1 + usize::from(recipe.refine_normal || recipe.chord_correction);
+    let mut pass = 0;
+    while pass < passes {
+        let correction = if pass > 0 && recipe.chord_correction {
+            form
+        } else {
+            None
+        };
+        sample_sections(mesh, v, &frame, s);
+        let spread = fit_sections(recipe, s, correction);
+        if spread >= recipe.second_pass_below {
+            passes = 1;
+        }
+        if s.sections.len() < recipe.planes {
+            flags.insert(Flags::FEW_POINTS);
+        }
+        if recipe.combine == Combine::MaxMin {
+            return (max_min(&frame, &s.sections), flags);
+        }
+        let Some(fit) = euler_fit(&s.sections) else {
+            return (None, flags);
+        };
+        form = Some(fit.form);
+        if pass + 1 < passes && recipe.refine_normal {
+            frame = frame.tilted(fit.gradient);
+        }
+        pass += 1;
+    }
+    let [l, m, n] = form.unwrap_or([f64::NAN; 3]);
+    (frame.principal(l, m, n), flags)
+}
+
+/// Fills `s.samples` with the intersections of the planes with the cluster's edges that do
+/// not touch the centre (spokes meet every plane at the vertex itself).
+fn sample_sections(mesh: &TriMesh, v: u32, frame: &Frame, s: &mut Scratch) {
+    s.samples.clear();
+    let conn = mesh.connectivity();
+    let c = mesh.position(v);
+    let planes = s.trig.len();
+    let step = PI / planes as f64;
+    s.local.clear();
+    for (i, &w) in s.cluster.vertices.iter().enumerate() {
+        let [x, y, h] = frame.local(mesh.position(w) - c);
+        s.local.push([x, y, h, y.atan2(x)]);
+        s.slot[w as usize] = i as u32;
+    }
+    for &e in &s.cluster.edges {
+        let [a, b] = conn.edge_vertices(e);
+        if a == v || b == v {
+            continue;
+        }
+        let pa = s.local[s.slot[a as usize] as usize];
+        let pb = s.local[s.slot[b as usize] as usize];
+        let sweep = wrap_angle(pb[3] - pa[3]);
+        if sweep.abs() >= PI - 1e-9 || !sweep.is_finite() {
+            continue; // The edge's projection passes through the vertex.
+        }
+        let (lo, hi) = if sweep >= 0.0 {
+            (pa[3], pa[3] + sweep)
+        } else {
+            (pa[3] + sweep, pa[3])
+        };
+        let d = [pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]];
+        let planar2 = d[0] * d[0] + d[1] * d[1];
+        let (c2, s2) = if planar2 > 0.0 {
+            (
+                (d[0] * d[0] - d[1] * d[1]) / planar2,
+                2.0 * d[0] * d[1] / planar2,
+            )
+        } else {
+            (0.0, 0.0)
+        };
+        let half_len2 = 0.5 * (planar2 + d[2] * d[2]);
+        for k in (lo / step).ceil() as i64..=(hi / step).floor() as i64 {
+            let plane = k.rem_euclid(planes as i64) as usize;
+            let (sin, cos) = s.trig[plane];
+            let sa = -pa[0] * sin + pa[1] * cos;
+            let sb = -pb[0] * sin + pb[1] * cos;
+            let t = if sa == sb { 0.5 } else { sa / (sa - sb) }.clamp(0.0, 1.0);
+            let q = [pa[0] + t * d[0], pa[1] + t * d[1], pa[2] + t * d[2]];
+            s.samples.push(Sample {
+                plane: plane as u16,
+                x: q[0] * cos + q[1] * sin,
+                y: q[2],
+                sag: t * (1.0 - t) * half_len2,
+                c2,
+                s2,
+            });
+        }
+    }
+}
+
+/// `a` wrapped into `(−π, π]`.
+fn wrap_angle(a: f64) -> f64 {
+    let w = a.rem_euclid(2.0 * PI);
+    if w > PI {
+        w - 2.0 * PI
+    } else {
+        w
+    }
+}
+
+/// Fits the polynomial of each plane to `s.samples`; `s.sections` gets the planes whose fit
+/// succeeded. `correction` is a second fundamental form `[l, m, n]` used to lift chord
+/// points. Returns the samples' spread (largest `|x|`).
+fn fit_sections(recipe: &Recipe, s: &mut Scratch, correction: Option<[f64; 3]>) -> f64 {
+    s.sections.clear();
+    s.counts.fill(0);
+    for sample in &s.samples {
+        s.counts[sample.plane as usize] += 1;
+    }
+    let most = recipe.degree + 1;
+    for (fit, &points) in s.fits.iter_mut().zip(&s.counts) {
+        let unknowns = if recipe.adapt_degree {
+            (points as usize / 2).clamp(3, most)
+        } else {
+            most
+        };
+        fit.reset(unknowns);
+    }
+    let rho = s.samples.iter().fold(0.0_f64, |m, s| m.max(s.x.abs()));
+    if !(rho > 0.0 && rho.is_finite()) {
+        return 0.0;
+    }
+    let mut row = [0.0; MAX_DEGREE as usize + 1];
+    if recipe.include_vertex {
+        row[0] = 1.0;
+        for fit in s.fits.iter_mut() {
+            fit.add(&row, 0.0, 1.0);
+        }
+    }
+    for sample in &s.samples {
+        let lift = correction.map_or(0.0, |[l, m, n]| {
+            // Normal curvature along the edge: ½(l + n) + ½(l − n) cos 2ψ + m sin 2ψ.
+            sample.sag * (0.5 * (l + n) + 0.5 * (l - n) * sample.c2 + m * sample.s2)
+        });
+        let xs = sample.x / rho;
+        row[0] = 1.0;
+        for i in 1..most {
+            row[i] = row[i - 1] * xs;
+        }
+        let weight = (-2.0 * xs * xs).exp();
+        s.fits[sample.plane as usize].add(&row, (sample.y + lift) / rho, weight);
+    }
+    let step = PI / s.fits.len() as f64;
+    for (plane, (fit, &points)) in s.fits.iter().zip(&s.counts).enumerate() {
+        if (points as usize) < fit.unknowns() {
+            continue;
+        }
+        let Some(a) = fit.solve() else { continue };
+        // y/ρ = Σ a_i (x/ρ)^i  ⇒  dy/dx = a1, d²y/dx² = 2 a2 / ρ.
+        let (slope, curve) = (a[1], 2.0 * a[2] / rho);
+        s.sections.push(Section {
+            theta: plane as f64 * step,
+            k: -curve / (1.0 + slope * slope).powf(1.5),
+            slope,
+            offset: a[0] * rho,
+            weight: f64::from(points),
+        });
+    }
+    rho
+}
+
+/// The paper's combination: the largest and smallest sampled normal curvature.
+fn max_min(frame: &Frame, sections: &[Section]) -> Option<VertexCurvature> {
+    if sections.len() < 2 {
+        return None;
+    }
+    let max = sections.iter().max_by(|a, b| a.k.total_cmp(&b.k))?;
+    let min = sections.iter().min_by(|a, b| a.k.total_cmp(&b.k))?;
+    Some(VertexCurvature {
+        k1: max.k,
+        k2: min.k,
+        directions: Some([frame.tangent(max.theta), frame.tangent(min.theta)]),
+        normal: frame.n,
+    })
+}
+
+/// Second fundamental form and height gradient fitted to the sections.
+struct EulerFit {
+    /// `[l, m, n]` in the frame: `k(θ) = l cos²θ + 2 m cosθ sinθ + n sin²θ`.
+    form: [f64; 3],
+    /// Height gradient `(∂h/∂u, ∂h/∂v)` from the slopes `a1(θ) = g · (cos θ, sin θ)`.
+    gradient: [f64; 2],
+}
+
+/// Least-squares fit of Euler's formula `k(θ) = A + B cos 2θ + C sin 2θ` (weighted by the
+/// number of points per plane) and of the slopes; needs three planes.
+fn euler_fit(sections: &[Section]) -> Option<EulerFit> {
+    let mut curvature = Lsq::<3>::new(3);
+    let mut slope = Lsq::<3>::new(2);
+    for s in sections {
+        let (sin2, cos2) = (2.0 * s.theta).sin_cos();
+        curvature.add(&[1.0, cos2, sin2], s.k, s.weight);
+        let (sin, cos) = s.theta.sin_cos();
+        slope.add(&[cos, sin], s.slope, s.weight);
+    }
+    let [a, b, c] = curvature.solve()?;
+    let g = slope.solve().map_or([0.0, 0.0], |g| [g[0], g[1]]);
+    Some(EulerFit {
+        form: [a + b, c, a - b],
+        gradient: g,
+    })
+}
