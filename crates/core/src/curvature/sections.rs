@@ -26,7 +26,7 @@ use std::f64::consts::PI;
 use super::field::{CurvatureField, Flags, VertexCurvature};
 use super::frame::Frame;
 use super::lsq::Lsq;
-use super::{boundary_flags, map_vertices, per_vertex, Neighbourhood};
+use super::{map_vertices, per_vertex, Neighbourhood};
 use crate::geometry::NormalWeighting;
 use crate::math::Vec3;
 use crate::mesh::{ClusterBuilder, RingCluster, TriMesh};
@@ -194,7 +194,7 @@ fn run(mesh: &TriMesh, recipe: Recipe) -> CurvatureField {
 /// Smallest adaptive radius, in mean edge lengths: below it sections meet too few edges.
 const MIN_RADIUS_EDGES: f64 = 3.0;
 /// Largest adaptive radius, in mean edge lengths.
-const MAX_RADIUS_EDGES: f64 = 12.0;
+const MAX_RADIUS_EDGES: f64 = 32.0;
 /// Sample spread, in mean edge lengths, beyond which the second pass is skipped.
 const SECOND_PASS_RADIUS_EDGES: f64 = 6.0;
 /// Radius of the pilot estimate that measures each vertex's curvature, in mean edge lengths.
@@ -207,7 +207,7 @@ const PILOT_RADIUS_EDGES: f64 = 6.0;
 /// polynomial grows with `κρ`; the optimum is `ρ = c (σ h)^{1/5} κ^{−3/5}`. `σ` is
 /// [`estimate_noise`], `κ` the curvedness of a degree-2 pilot estimate over 6 edge lengths,
 /// `c = 3.3` (calibrated on tori and spheres at 10k–160k vertices), and `ρ` is clamped to
-/// 3–12 mean edge lengths.
+/// 3–32 mean edge lengths.
 pub fn adaptive_radii(mesh: &TriMesh) -> Vec<f64> {
     let h = mesh.mean_edge_length();
     let sigma = estimate_noise(mesh);
@@ -277,9 +277,9 @@ fn vertex_offset(
     if conn.is_boundary_vertex(v) || normals[v as usize] == Vec3::ZERO {
         return None;
     }
-    recipe.gather(mesh, &mut s.builder, v, &mut s.cluster);
+    let reach = recipe.reach(mesh, s, v);
     let frame = Frame::from_normal(normals[v as usize]);
-    sample_sections(mesh, v, &frame, s);
+    sample_sections(mesh, v, &frame, reach, s);
     fit_sections(recipe, s, None);
     let form = euler_fit(&s.sections)?.form;
     fit_sections(recipe, s, Some(form));
@@ -289,11 +289,16 @@ fn vertex_offset(
 }
 
 impl Recipe<'_> {
-    /// Fills `out` with the neighbourhood of `v`.
-    fn gather(&self, mesh: &TriMesh, builder: &mut ClusterBuilder, v: u32, out: &mut RingCluster) {
+    /// How far the section walks from `v` may go (builds `v`'s ring cluster if needed).
+    fn reach(&self, mesh: &TriMesh, s: &mut Scratch, v: u32) -> Reach {
         match self.region {
-            Region::Same(n) => n.gather(mesh, builder, v, out),
-            Region::Radii(r) => Neighbourhood::Radius(r[v as usize]).gather(mesh, builder, v, out),
+            Region::Same(Neighbourhood::Rings(k)) => {
+                s.builder
+                    .build(mesh.connectivity(), v, k.max(1), &mut s.cluster);
+                Reach::Cluster
+            }
+            Region::Same(Neighbourhood::Radius(r)) => Reach::Radius(r),
+            Region::Radii(r) => Reach::Radius(r[v as usize]),
         }
     }
 }
@@ -318,10 +323,6 @@ struct Scratch {
     builder: ClusterBuilder,
     cluster: RingCluster,
     samples: Vec<Sample>,
-    /// `(u, v, h, atan2(v, u))` of each cluster vertex in the current frame.
-    local: Vec<[f64; 4]>,
-    /// Position of a vertex in the cluster's vertex list (valid for cluster vertices only).
-    slot: Vec<u32>,
     /// `(sin θ, cos θ)` of each plane.
     trig: Vec<(f64, f64)>,
     fits: Vec<Lsq<{ MAX_DEGREE as usize + 1 }>>,
@@ -336,8 +337,6 @@ impl Scratch {
             builder: ClusterBuilder::new(mesh.connectivity()),
             cluster: RingCluster::default(),
             samples: Vec::new(),
-            local: Vec::new(),
-            slot: vec![0; mesh.vertex_count()],
             trig: (0..planes)
                 .map(|i| (i as f64 * PI / planes as f64).sin_cos())
                 .collect(),
@@ -369,8 +368,11 @@ fn estimate_vertex(
     s: &mut Scratch,
     v: u32,
 ) -> (Option<VertexCurvature>, Flags) {
-    recipe.gather(mesh, &mut s.builder, v, &mut s.cluster);
-    let mut flags = boundary_flags(mesh, v, &s.cluster);
+    let reach = recipe.reach(mesh, s, v);
+    let mut flags = Flags::empty();
+    if mesh.connectivity().is_boundary_vertex(v) {
+        flags.insert(Flags::BOUNDARY);
+    }
     let normal = normals[v as usize];
     if normal == Vec3::ZERO {
         return (None, flags);
@@ -385,7 +387,9 @@ fn estimate_vertex(
         } else {
             None
         };
-        sample_sections(mesh, v, &frame, s);
+        if sample_sections(mesh, v, &frame, reach, s) {
+            flags.insert(Flags::TRUNCATED);
+        }
         let spread = fit_sections(recipe, s, correction);
         if spread >= recipe.second_pass_below {
             passes = 1;
@@ -409,37 +413,82 @@ fn estimate_vertex(
     (frame.principal(l, m, n), flags)
 }
 
-/// Fills `s.samples` with the intersections of the planes with the cluster's edges that do
-/// not touch the centre (spokes meet every plane at the vertex itself).
-fn sample_sections(mesh: &TriMesh, v: u32, frame: &Frame, s: &mut Scratch) {
+/// Largest number of faces one walk crosses (a guard against cycling on tiny closed meshes).
+const MAX_WALK_STEPS: usize = 4096;
+
+/// Fills `s.samples` with the points where each cutting plane meets the edges of the
+/// neighbourhood, found by walking along the section curve from the vertex in both
+/// directions, face to face, until it leaves the neighbourhood (the ring cluster, or the
+/// ball of the region's radius). Only the faces the curve crosses are visited, so the cost
+/// grows with the radius, not with its square. Returns whether a walk ended at a boundary or
+/// non-manifold edge before leaving the neighbourhood.
+fn sample_sections(mesh: &TriMesh, v: u32, frame: &Frame, reach: Reach, s: &mut Scratch) -> bool {
     s.samples.clear();
     let conn = mesh.connectivity();
     let c = mesh.position(v);
-    let planes = s.trig.len();
-    let step = PI / planes as f64;
-    s.local.clear();
-    for (i, &w) in s.cluster.vertices.iter().enumerate() {
-        let [x, y, h] = frame.local(mesh.position(w) - c);
-        s.local.push([x, y, h, y.atan2(x)]);
-        s.slot[w as usize] = i as u32;
-    }
-    for &e in &s.cluster.edges {
-        let [a, b] = conn.edge_vertices(e);
-        if a == v || b == v {
-            continue;
-        }
-        let pa = s.local[s.slot[a as usize] as usize];
-        let pb = s.local[s.slot[b as usize] as usize];
-        let sweep = wrap_angle(pb[3] - pa[3]);
-        if sweep.abs() >= PI - 1e-9 || !sweep.is_finite() {
-            continue; // The edge's projection passes through the vertex.
-        }
-        let (lo, hi) = if sweep >= 0.0 {
-            (pa[3], pa[3] + sweep)
-        } else {
-            (pa[3] + sweep, pa[3])
+    let mut truncated = false;
+    for plane in 0..s.trig.len() {
+        let (sin, cos) = s.trig[plane];
+        let cut = Cut {
+            center: c,
+            normal: frame.e2 * cos - frame.e1 * sin,
+            tangent: frame.e1 * cos + frame.e2 * sin,
+            frame,
+            plane: plane as u16,
         };
-        let d = [pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]];
+        for &h in conn.outgoing(v) {
+            // The edge opposite to `v` in this face.
+            let g = conn.next(h);
+            if let Some(sample) = cut.crossing(mesh, g) {
+                truncated |= walk(mesh, &cut, g, sample, reach, s);
+            }
+        }
+    }
+    truncated
+}
+
+/// How far a walk may go.
+#[derive(Clone, Copy, Debug)]
+enum Reach {
+    /// Inside the faces of the cluster just built.
+    Cluster,
+    /// Within this distance of the vertex.
+    Radius(f64),
+}
+
+/// One cutting plane through the vertex.
+struct Cut<'a> {
+    center: Vec3,
+    /// Unit normal of the cutting plane (tangent to the surface).
+    normal: Vec3,
+    /// The plane's in-surface direction: `x` is measured along it.
+    tangent: Vec3,
+    frame: &'a Frame,
+    plane: u16,
+}
+
+impl Cut<'_> {
+    /// Which side of the plane `p` is on (points on the plane count as positive, so every
+    /// face is crossed through exactly two edges or none).
+    fn side(&self, p: Vec3) -> bool {
+        (p - self.center).dot(self.normal) >= 0.0
+    }
+
+    /// The sample where half-edge `g` crosses the plane, if it does.
+    fn crossing(&self, mesh: &TriMesh, g: u32) -> Option<Sample> {
+        let conn = mesh.connectivity();
+        let a = mesh.position(conn.origin(g));
+        let b = mesh.position(conn.target(g));
+        let (sa, sb) = (
+            (a - self.center).dot(self.normal),
+            (b - self.center).dot(self.normal),
+        );
+        if (sa >= 0.0) == (sb >= 0.0) {
+            return None;
+        }
+        let t = (sa / (sa - sb)).clamp(0.0, 1.0);
+        let q = a.lerp(b, t) - self.center;
+        let d = self.frame.local(b - a);
         let planar2 = d[0] * d[0] + d[1] * d[1];
         let (c2, s2) = if planar2 > 0.0 {
             (
@@ -449,34 +498,57 @@ fn sample_sections(mesh: &TriMesh, v: u32, frame: &Frame, s: &mut Scratch) {
         } else {
             (0.0, 0.0)
         };
-        let half_len2 = 0.5 * (planar2 + d[2] * d[2]);
-        for k in (lo / step).ceil() as i64..=(hi / step).floor() as i64 {
-            let plane = k.rem_euclid(planes as i64) as usize;
-            let (sin, cos) = s.trig[plane];
-            let sa = -pa[0] * sin + pa[1] * cos;
-            let sb = -pb[0] * sin + pb[1] * cos;
-            let t = if sa == sb { 0.5 } else { sa / (sa - sb) }.clamp(0.0, 1.0);
-            let q = [pa[0] + t * d[0], pa[1] + t * d[1], pa[2] + t * d[2]];
-            s.samples.push(Sample {
-                plane: plane as u16,
-                x: q[0] * cos + q[1] * sin,
-                y: q[2],
-                sag: t * (1.0 - t) * half_len2,
-                c2,
-                s2,
-            });
-        }
+        Some(Sample {
+            plane: self.plane,
+            x: q.dot(self.tangent),
+            y: q.dot(self.frame.n),
+            sag: 0.5 * t * (1.0 - t) * (b - a).norm_squared(),
+            c2,
+            s2,
+        })
     }
 }
 
-/// `a` wrapped into `(−π, π]`.
-fn wrap_angle(a: f64) -> f64 {
-    let w = a.rem_euclid(2.0 * PI);
-    if w > PI {
-        w - 2.0 * PI
-    } else {
-        w
+/// Records `first` (where the curve leaves the vertex's star through half-edge `g`) and
+/// follows the curve outwards. Returns whether it stopped at a boundary or non-manifold edge.
+fn walk(
+    mesh: &TriMesh,
+    cut: &Cut,
+    mut g: u32,
+    first: Sample,
+    reach: Reach,
+    s: &mut Scratch,
+) -> bool {
+    let conn = mesh.connectivity();
+    let mut sample = first;
+    for _ in 0..MAX_WALK_STEPS {
+        if let Reach::Radius(r) = reach {
+            if sample.x * sample.x + sample.y * sample.y > r * r {
+                return false;
+            }
+        }
+        s.samples.push(sample);
+        let Some(twin) = conn.twin(g) else {
+            return true;
+        };
+        if matches!(reach, Reach::Cluster) && !s.builder.has_face(conn.face(twin)) {
+            return false;
+        }
+        // The curve enters the next face through `twin` and leaves through one of the
+        // other two edges: the one whose ends are on different sides.
+        let apex = mesh.position(conn.origin(conn.prev(twin)));
+        let enters_on = cut.side(mesh.position(conn.target(twin)));
+        g = if cut.side(apex) != enters_on {
+            conn.next(twin)
+        } else {
+            conn.prev(twin)
+        };
+        match cut.crossing(mesh, g) {
+            Some(next) => sample = next,
+            None => return false,
+        }
     }
+    false
 }
 
 /// Fits the polynomial of each plane to `s.samples`; `s.sections` gets the planes whose fit

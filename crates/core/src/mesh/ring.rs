@@ -108,6 +108,11 @@ impl ClusterBuilder {
         }
     }
 
+    /// Whether face `f` belongs to the cluster built last.
+    pub fn has_face(&self, f: u32) -> bool {
+        self.stamp != 0 && self.face_stamp[f as usize] == self.stamp
+    }
+
     fn start(&mut self, center: u32, out: &mut RingCluster) {
         self.next_stamp();
         out.vertices.clear();
