@@ -11,10 +11,12 @@
 //! balls of a fixed radius in the mesh's units ([`Neighbourhood::Radius`]), which keep their
 //! size on irregular or dense meshes.
 
+mod compare;
 mod field;
 mod frame;
 mod lsq;
 
+pub use compare::{compare, CurvatureError, DIRECTION_MIN_ANISOTROPY};
 pub use field::{default_flat_threshold, Class, CurvatureField, Flags, VertexCurvature};
 pub use frame::{symmetric_eigen, Frame};
 pub use lsq::Lsq;

@@ -12,12 +12,25 @@
 //!
 //! Randomised shapes use a small SplitMix64 generator seeded by the caller, so they are
 //! reproducible on every platform.
+//!
+//! [`AnalyticSurface`] is the curvature test bench built on these generators: each surface
+//! described once by an implicit function, its truth (principal curvatures and directions in
+//! the sign convention of [`crate::curvature`]) at every vertex, irregular re-triangulated
+//! variants ([`Layout`]) and Gaussian noise along the normal ([`add_normal_noise`]).
 
 use std::f64::consts::{PI, TAU};
 use std::ops::RangeInclusive;
 
 use crate::math::Vec3;
 use crate::mesh::{Connectivity, TriMesh};
+
+mod analytic;
+mod retriangulate;
+
+pub use analytic::{
+    add_normal_noise, AnalyticSurface, Implicit, Layout, NoiseLevel, TestMesh, Truth,
+    INTERIOR_MARGIN_EDGES,
+};
 
 /// Largest `jitter` accepted by [`jittered_sphere`] and [`perturbed_plane_grid`].
 ///
@@ -328,7 +341,7 @@ pub fn ellipsoid(a: f64, b: f64, c: f64, subdivisions: u32) -> TriMesh {
 
 /// Saddle `z = x² − y²` over the square `[−half_width, half_width]²` with `n × n` cells,
 /// normals pointing +z: the [`paraboloid`] with `a = 1`, `b = −1`. Principal curvatures at
-/// the origin are `2` and `−2`.
+/// the origin are `2` and `−2` (either sign convention).
 ///
 /// # Example
 /// ```
@@ -341,7 +354,10 @@ pub fn saddle(half_width: f64, n: usize) -> TriMesh {
 
 /// Paraboloid `z = a x² + b y²` over the square `[−half_width, half_width]²` with `n × n`
 /// cells, normals pointing +z: a [`height_field`] (see there for vertex order and the
-/// curvature formulas). Principal curvatures at the origin are `2a` and `2b`.
+/// curvature formulas). Principal curvatures at the origin are `2a` and `2b` when counted
+/// positive towards the +z normal, as in [`height_field`]; in the convention of
+/// [`crate::curvature`] and [`AnalyticSurface`] (positive away from the normal) they are
+/// `−2a` and `−2b`.
 ///
 /// # Panics
 /// If `n == 0` or `half_width` is not positive and finite.
@@ -370,7 +386,8 @@ pub fn paraboloid(half_width: f64, n: usize, a: f64, b: f64) -> TriMesh {
 /// normal `(−f_x, −f_y, 1) / W`, `W = √(1 + f_x² + f_y²)`: Gaussian curvature
 /// `(f_xx f_yy − f_xy²) / W⁴`, mean curvature
 /// `((1 + f_y²) f_xx − 2 f_x f_y f_xy + (1 + f_x²) f_yy) / (2 W³)`
-/// (positive where the surface bends towards +z).
+/// (positive where the surface bends towards +z, the normal: the opposite of the sign
+/// convention of [`crate::curvature`], where these curvatures change sign).
 ///
 /// # Panics
 /// If `nx` or `ny` is 0, a range is not finite with `start < end`, or `f` gives a non-finite
