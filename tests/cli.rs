@@ -187,6 +187,135 @@ fn shape_writes_a_closed_torus() {
     assert_eq!(v["faces"], 40 * 20 * 2);
 }
 
+/// Parses a CSV written by the tool into its header and rows of numbers.
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn shape_writes_irregular_noisy_meshes_with_their_truth() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |kind: &str, extra: &[&str], name: &str| {
+        let out = dir.path().join(format!("{name}.ply"));
+        let truth = dir.path().join(format!("{name}.csv"));
+        let mut args = vec!["shape", kind, "-o", out.to_str().unwrap()];
+        args.extend(["--truth-out", truth.to_str().unwrap()]);
+        args.extend(extra);
+        let o = trimetric(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(stdout(&o).contains("(truth)"));
+        (out, read_csv(&truth))
+    };
+    let (mesh, (header, rows)) = run(
+        "saddle",
+        &["--vertices", "2500", "--irregular", "--seed", "3"],
+        "saddle",
+    );
+    assert_eq!(
+        header.join(","),
+        "vertex,k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,interior"
+    );
+    assert_eq!(rows.len(), 2500);
+    let info = trimetric(&["info", mesh.to_str().unwrap(), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+    assert_eq!(v["vertices"], 2500);
+    assert_eq!(v["euler_characteristic"], 1);
+    // Our sign convention: the saddle z = 0.5 (x² − y²) has k = ±1 at the origin.
+    let kmax = rows.iter().map(|r| r[1]).fold(0.0, f64::max);
+    assert!((kmax - 1.0).abs() < 0.05, "{kmax}");
+    let interior = rows.iter().filter(|r| r[9] == 1.0).count();
+    assert!(interior > 1000 && interior < 2000, "{interior}");
+    assert!(rows.iter().all(|r| r[9] == 0.0 || r[9] == 1.0));
+    // Same seed, same file; noise changes the mesh but not the truth.
+    let (again, _) = run(
+        "saddle",
+        &["--vertices", "2500", "--irregular", "--seed", "3"],
+        "again",
+    );
+    assert_eq!(
+        std::fs::read(&mesh).unwrap(),
+        std::fs::read(&again).unwrap()
+    );
+    let (noisy, (_, noisy_rows)) = run(
+        "saddle",
+        &[
+            "--vertices",
+            "2500",
+            "--irregular",
+            "--seed",
+            "3",
+            "--noise-edge",
+            "0.01",
+        ],
+        "noisy",
+    );
+    assert_ne!(
+        std::fs::read(&mesh).unwrap(),
+        std::fs::read(&noisy).unwrap()
+    );
+    assert_eq!(rows, noisy_rows);
+    // The legacy --resolution meshes get a truth too: the torus tube has k1 = 4.
+    let (_, (_, torus)) = run(
+        "torus",
+        &["--resolution", "24", "--noise-bbox", "0.001"],
+        "t",
+    );
+    assert_eq!(torus.len(), 24 * 12);
+    assert!(torus
+        .iter()
+        .all(|r| (r[1] - 4.0).abs() < 1e-9 && r[9] == 1.0));
+    for kind in ["sphere", "ellipsoid", "paraboloid", "cylinder"] {
+        let (_, (_, rows)) = run(kind, &["--vertices", "700"], kind);
+        assert!(
+            rows.len() > 300 && rows.len() < 1400,
+            "{kind}: {}",
+            rows.len()
+        );
+    }
+}
+
+#[test]
+fn shape_rejects_unusable_options_cleanly() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.ply");
+    let out = out.to_str().unwrap();
+    for (args, message) in [
+        (vec!["plane", "--truth-out", "t.csv"], "no curvature truth"),
+        (vec!["torus", "--noise-edge=-1"], "noise fraction"),
+        (vec!["torus", "--irregular"], "--vertices"),
+        (
+            vec!["torus", "--noise-edge", "0.1", "--noise-bbox", "0.1"],
+            "cannot be used with",
+        ),
+        (
+            vec!["torus", "--vertices", "100", "--resolution", "5"],
+            "cannot be used with",
+        ),
+        (vec!["icosphere", "--resolution", "14"], "limited"),
+        (vec!["torus", "--vertices", "999999999999"], "limited"),
+    ] {
+        let mut all = vec!["shape"];
+        all.extend(&args);
+        all.extend(["-o", out]);
+        let o = trimetric(&all);
+        assert!(!o.status.success(), "{args:?}");
+        assert!(stderr(&o).contains(message), "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked"), "{args:?}");
+        assert!(!Path::new(out).exists(), "{args:?}");
+    }
+}
+
 #[test]
 fn geodesic_json_field_and_path_outputs_follow_the_contract() {
     let dir = tempfile::tempdir().unwrap();

@@ -88,18 +88,53 @@ pub struct ShapeArgs {
     #[arg(value_enum)]
     pub kind: ShapeKind,
     /// Resolution: subdivisions for spheres and ellipsoids, segments (around) for the others.
-    #[arg(long, default_value_t = 4)]
+    #[arg(long, default_value_t = 4, conflicts_with = "vertices")]
     pub resolution: u32,
+    /// Target vertex count instead of --resolution (the closest count the surface's
+    /// generator offers; spheres and ellipsoids come in steps of 4x).
+    #[arg(long)]
+    pub vertices: Option<usize>,
+    /// Jitter the vertices along the surface and re-triangulate (Delaunay edge flips), as
+    /// on scans; needs --vertices.
+    #[arg(long, requires = "vertices")]
+    pub irregular: bool,
+    /// Seed of --irregular and of the noise.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Gaussian noise along the vertex normals, sigma as a fraction of the mean edge length
+    /// (0.01 = 1%).
+    #[arg(long, conflicts_with = "noise_bbox")]
+    pub noise_edge: Option<f64>,
+    /// Gaussian noise along the vertex normals, sigma as a fraction of the bounding-box
+    /// diagonal (0.0005 = 0.05%).
+    #[arg(long)]
+    pub noise_bbox: Option<f64>,
+    /// Write the analytic curvature at each (clean) vertex as CSV: columns
+    /// vertex,k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,interior (interior 1 or 0: farther than 5 mean
+    /// edges from a boundary). Positive curvature bends away from the outward normal.
+    #[arg(long, value_name = "CSV")]
+    pub truth_out: Option<PathBuf>,
     #[command(flatten)]
     pub out: OutputArgs,
 }
 
-#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum ShapeKind {
+    /// Sphere of radius 1 (alias: sphere).
+    #[value(alias = "sphere")]
     Icosphere,
+    /// Unit square in z = 0 (no curvature truth).
     Plane,
+    /// Open tube of radius 1 and length 2 around z.
     Cylinder,
+    /// Torus of radii 1 and 0.25 around z.
     Torus,
+    /// Ellipsoid with semi-axes 1.5, 1, 0.75.
+    Ellipsoid,
+    /// z = 0.5 (x² − y²) over [−1, 1]².
+    Saddle,
+    /// z = 0.6 x² + 0.4 y² over [−1, 1]².
+    Paraboloid,
 }
 
 #[derive(Debug, Args)]

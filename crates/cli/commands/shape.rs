@@ -1,22 +1,162 @@
-//! `trimetric shape`: write an analytic test surface.
+//! `trimetric shape`: write an analytic test surface, optionally irregular and noisy, with its
+//! analytic curvatures.
 
-use anyhow::Result;
-use trimetric::io::VertexAttributes;
-use trimetric::shapes;
+use std::path::Path;
+
+use anyhow::{bail, Result};
+use trimetric::io::{self, ScalarProperty, VertexAttributes};
+use trimetric::shapes::{self, AnalyticSurface, Layout, NoiseLevel, Truth};
+use trimetric::TriMesh;
 
 use crate::cli::{ShapeArgs, ShapeKind};
 use crate::output;
 use crate::progress::Steps;
 
+/// Largest --vertices accepted (memory, not correctness, sets the limit).
+const MAX_VERTICES: usize = 20_000_000;
+
+/// Largest --resolution for spheres and ellipsoids (10 · 4^10 + 2 ≈ 10M vertices).
+const MAX_SUBDIVISIONS: u32 = 10;
+
+/// Decorrelates the noise from the jitter when both use --seed.
+const NOISE_SEED_OFFSET: u64 = 0x5EED_0F_0015E;
+
 pub fn run(args: ShapeArgs, mut steps: Steps) -> Result<()> {
-    let n = args.resolution.max(3);
-    let (mesh, _) = steps.run("generating", || match args.kind {
-        ShapeKind::Icosphere => shapes::icosphere(1.0, args.resolution),
-        ShapeKind::Plane => shapes::plane_grid(n as usize, n as usize, 1.0, 1.0),
-        ShapeKind::Cylinder => shapes::cylinder(1.0, 2.0, n as usize, n as usize),
-        ShapeKind::Torus => shapes::torus(1.0, 0.25, n as usize, (n / 2).max(3) as usize),
-    });
+    let surface = analytic_surface(args.kind);
+    let noise = noise_level(&args)?;
+    check_sizes(&args)?;
+    if surface.is_none() && (args.vertices.is_some() || noise.is_some() || args.truth_out.is_some())
+    {
+        bail!(
+            "the plane has no curvature truth: --vertices, --noise-edge, --noise-bbox and \
+             --truth-out work with icosphere, cylinder, torus, ellipsoid, saddle, paraboloid"
+        );
+    }
+    if let Some(truth) = &args.truth_out {
+        io::atomic::refuse_overwrite(truth, &[&args.out.output])?;
+    }
+    let (generated, _) = steps.run("generating", || generate(&args, surface));
+    let (clean, truth) = generated;
+    let mesh = match noise {
+        Some(level) => {
+            let sigma = level.sigma(&clean);
+            let seed = args.seed.wrapping_add(NOISE_SEED_OFFSET);
+            steps
+                .run("adding noise", || {
+                    shapes::add_normal_noise(&clean, sigma, seed)
+                })
+                .0
+        }
+        None => clean,
+    };
     super::write(&args.out, &[], &mesh, &VertexAttributes::none(), &mut steps)?;
+    if let (Some(path), Some(truth)) = (&args.truth_out, &truth) {
+        write_truth(path, truth, &mut steps)?;
+    }
     drop(steps);
-    output::print(&super::wrote(&args.out.output, &mesh))
+    let mut report = super::wrote(&args.out.output, &mesh);
+    if let Some(path) = &args.truth_out {
+        report += &format!("wrote {} (truth)\n", path.display());
+    }
+    output::print(&report)
+}
+
+/// The standard analytic surface of a kind (`None` for the plane).
+fn analytic_surface(kind: ShapeKind) -> Option<AnalyticSurface> {
+    let name = match kind {
+        ShapeKind::Icosphere => "sphere",
+        ShapeKind::Plane => return None,
+        ShapeKind::Cylinder => "cylinder",
+        ShapeKind::Torus => "torus",
+        ShapeKind::Ellipsoid => "ellipsoid",
+        ShapeKind::Saddle => "saddle",
+        ShapeKind::Paraboloid => "paraboloid",
+    };
+    AnalyticSurface::standard(name)
+}
+
+/// The requested noise, after checking that the fraction is usable.
+fn noise_level(args: &ShapeArgs) -> Result<Option<NoiseLevel>> {
+    let level = match (args.noise_edge, args.noise_bbox) {
+        (Some(f), _) => NoiseLevel::EdgeFraction(f),
+        (_, Some(f)) => NoiseLevel::BboxFraction(f),
+        _ => return Ok(None),
+    };
+    let (NoiseLevel::EdgeFraction(f) | NoiseLevel::BboxFraction(f)) = level;
+    if !(f.is_finite() && f >= 0.0) {
+        bail!("the noise fraction must be a finite number >= 0, got {f}");
+    }
+    Ok(Some(level))
+}
+
+/// Refuses sizes the generators cannot build (or that would not fit in memory).
+fn check_sizes(args: &ShapeArgs) -> Result<()> {
+    if args.vertices.is_some_and(|n| n > MAX_VERTICES) {
+        bail!("--vertices is limited to {MAX_VERTICES}");
+    }
+    let subdivided = matches!(args.kind, ShapeKind::Icosphere | ShapeKind::Ellipsoid);
+    if subdivided && args.resolution > MAX_SUBDIVISIONS {
+        bail!("--resolution (subdivisions) is limited to {MAX_SUBDIVISIONS} for this shape");
+    }
+    Ok(())
+}
+
+/// The truth at each vertex and whether the vertex is interior.
+type Truths = (Vec<Truth>, Vec<bool>);
+
+/// The clean mesh and, for analytic surfaces, its truth.
+fn generate(args: &ShapeArgs, surface: Option<AnalyticSurface>) -> (TriMesh, Option<Truths>) {
+    let Some(surface) = surface else {
+        let n = args.resolution.max(3) as usize;
+        return (shapes::plane_grid(n, n, 1.0, 1.0), None);
+    };
+    let test = match args.vertices {
+        Some(n) => {
+            let layout = if args.irregular {
+                Layout::Irregular { seed: args.seed }
+            } else {
+                Layout::Regular
+            };
+            surface.mesh(n, layout)
+        }
+        None => surface.test_mesh(resolution_mesh(surface, args.resolution)),
+    };
+    (test.mesh, Some((test.truth, test.interior)))
+}
+
+/// The mesh `--resolution` has always given (the standard surfaces have the same dimensions).
+fn resolution_mesh(surface: AnalyticSurface, resolution: u32) -> TriMesh {
+    let n = resolution.max(3) as usize;
+    match surface {
+        AnalyticSurface::Sphere { radius } => shapes::icosphere(radius, resolution),
+        AnalyticSurface::Cylinder { radius, height } => shapes::cylinder(radius, height, n, n),
+        AnalyticSurface::Torus { major, minor } => shapes::torus(major, minor, n, (n / 2).max(3)),
+        AnalyticSurface::Ellipsoid { a, b, c } => shapes::ellipsoid(a, b, c, resolution),
+        AnalyticSurface::Saddle { half_width, a, b }
+        | AnalyticSurface::Paraboloid { half_width, a, b } => {
+            shapes::paraboloid(half_width, n, a, b)
+        }
+    }
+}
+
+/// Writes the truth CSV (`vertex,k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,interior`).
+fn write_truth(path: &Path, (t, interior): &Truths, steps: &mut Steps) -> Result<()> {
+    let column = |name: &str, f: &dyn Fn(usize) -> f64| ScalarProperty {
+        name: name.to_owned(),
+        values: (0..t.len()).map(f).collect(),
+    };
+    let columns = [
+        column("k1", &|v| t[v].k1),
+        column("k2", &|v| t[v].k2),
+        column("d1x", &|v| t[v].d1.x),
+        column("d1y", &|v| t[v].d1.y),
+        column("d1z", &|v| t[v].d1.z),
+        column("d2x", &|v| t[v].d2.x),
+        column("d2y", &|v| t[v].d2.y),
+        column("d2z", &|v| t[v].d2.z),
+        column("interior", &|v| f64::from(u8::from(interior[v]))),
+    ];
+    let name = format!("writing {}", path.display());
+    steps.run(&name, || io::csv::write(path, &columns)).0?;
+    Ok(())
 }

@@ -8,7 +8,10 @@ use trimetric::Vec3;
 use AnalyticSurface::*;
 
 fn close(a: f64, b: f64, what: &str) {
-    assert!((a - b).abs() < 1e-10 * (1.0 + b.abs()), "{what}: {a} vs {b}");
+    assert!(
+        (a - b).abs() < 1e-10 * (1.0 + b.abs()),
+        "{what}: {a} vs {b}"
+    );
 }
 
 /// `|cos|` of the angle between two unit vectors: 1 when parallel or antiparallel.
@@ -51,8 +54,16 @@ fn sphere_and_cylinder_truth() {
         let p = Vec3::new(0.8 * f64::cos(phi), 0.8 * f64::sin(phi), 0.7);
         let t = cylinder.truth(p);
         check_principal(t, 1.25, 0.0, "cylinder");
-        close(parallel(t.d2, Vec3::new(0.0, 0.0, 1.0)), 1.0, "cylinder axis");
-        close(parallel(t.d1, Vec3::new(-phi.sin(), phi.cos(), 0.0)), 1.0, "around");
+        close(
+            parallel(t.d2, Vec3::new(0.0, 0.0, 1.0)),
+            1.0,
+            "cylinder axis",
+        );
+        close(
+            parallel(t.d1, Vec3::new(-phi.sin(), phi.cos(), 0.0)),
+            1.0,
+            "around",
+        );
     }
 }
 
@@ -63,7 +74,11 @@ fn torus_truth_matches_the_parametrisation() {
     let equator = |v: f64| Vec3::new(major + minor * v.cos(), 0.0, minor * v.sin());
     let outer = torus.truth(equator(0.0));
     check_principal(outer, 1.0 / minor, 1.0 / (major + minor), "outer equator");
-    close(parallel(outer.d2, Vec3::new(0.0, 1.0, 0.0)), 1.0, "outer d2");
+    close(
+        parallel(outer.d2, Vec3::new(0.0, 1.0, 0.0)),
+        1.0,
+        "outer d2",
+    );
     let inner = torus.truth(equator(std::f64::consts::PI));
     check_principal(inner, 1.0 / minor, -1.0 / (major - minor), "inner equator");
     for (i, v) in (0..24).map(|j| (j, 0.27 * j as f64)) {
@@ -87,7 +102,11 @@ fn height_fields_in_our_sign_convention() {
     };
     let t = paraboloid.truth(Vec3::ZERO);
     check_principal(t, -0.8, -1.2, "paraboloid origin");
-    close(parallel(t.d1, Vec3::new(0.0, 1.0, 0.0)), 1.0, "paraboloid d1");
+    close(
+        parallel(t.d1, Vec3::new(0.0, 1.0, 0.0)),
+        1.0,
+        "paraboloid d1",
+    );
     let saddle = Saddle {
         half_width: 1.0,
         a: 0.5,
@@ -142,11 +161,19 @@ fn projection_finds_the_closest_point() {
             let offset = 0.05 * (p.x + p.y);
             let q = surface.project(start + n * offset);
             let f = surface.implicit(q);
-            assert!(f.value.abs() / f.gradient.norm() < 1e-12, "{}", surface.name());
+            assert!(
+                f.value.abs() / f.gradient.norm() < 1e-12,
+                "{}",
+                surface.name()
+            );
             let d = start + n * offset - q;
             let tangential = d - surface.normal(q) * d.dot(surface.normal(q));
             assert!(tangential.norm() < 1e-11, "{} {p:?}", surface.name());
-            assert!((q - start).norm() < 1e-9, "{}: {q:?} vs {start:?}", surface.name());
+            assert!(
+                (q - start).norm() < 1e-9,
+                "{}: {q:?} vs {start:?}",
+                surface.name()
+            );
         }
     }
     let sphere = Sphere { radius: 1.5 };
@@ -172,11 +199,17 @@ fn assert_valid_on_surface(surface: AnalyticSurface, test: &TestMesh) {
     for f in 0..test.mesh.face_count() as u32 {
         let [a, b, c] = test.mesh.triangle(f);
         let n = test.mesh.face_normal(f).unwrap();
-        assert!(n.dot(surface.normal((a + b + c) / 3.0)) > 0.5, "{name}: face {f} flipped");
+        assert!(
+            n.dot(surface.normal((a + b + c) / 3.0)) > 0.5,
+            "{name}: face {f} flipped"
+        );
     }
     for (v, &p) in test.mesh.positions().iter().enumerate() {
         let f = surface.implicit(p);
-        assert!(f.value.abs() / f.gradient.norm() < 1e-12, "{name}: vertex {v}");
+        assert!(
+            f.value.abs() / f.gradient.norm() < 1e-12,
+            "{name}: vertex {v}"
+        );
         assert_eq!(test.truth[v], surface.truth(p));
     }
     let interior = test.interior.iter().filter(|&&i| i).count();
@@ -187,7 +220,10 @@ fn assert_valid_on_surface(surface: AnalyticSurface, test: &TestMesh) {
         assert!((0..test.mesh.vertex_count() as u32)
             .filter(|&v| conn.is_boundary_vertex(v))
             .all(|v| !test.interior[v as usize]));
-        assert!(interior > test.mesh.vertex_count() / 2, "{name}: {interior}");
+        assert!(
+            interior > test.mesh.vertex_count() / 2,
+            "{name}: {interior}"
+        );
     }
 }
 
@@ -210,8 +246,7 @@ fn regular_and_irregular_meshes_are_valid_and_sized() {
                 .map(|e| m.edge_length(e))
                 .collect();
             let mean = lengths.iter().sum::<f64>() / lengths.len() as f64;
-            (lengths.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / lengths.len() as f64)
-                .sqrt()
+            (lengths.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / lengths.len() as f64).sqrt()
                 / mean
         };
         assert!(edges(&irregular) > edges(&regular), "{name}: edge spread");
@@ -260,7 +295,11 @@ fn noise_has_the_requested_sigma_and_is_reproducible() {
     let sigma = NoiseLevel::EdgeFraction(0.01).sigma(clean);
     close(sigma, 0.01 * clean.mean_edge_length(), "edge sigma");
     let bbox = NoiseLevel::BboxFraction(0.001).sigma(clean);
-    close(bbox, 0.001 * clean.bounding_box().unwrap().diagonal(), "bbox sigma");
+    close(
+        bbox,
+        0.001 * clean.bounding_box().unwrap().diagonal(),
+        "bbox sigma",
+    );
     let noisy = add_normal_noise(clean, sigma, 11);
     let normals = clean.vertex_normals(trimetric::geometry::NormalWeighting::Area);
     let offsets: Vec<f64> = (0..clean.vertex_count())
@@ -273,10 +312,19 @@ fn noise_has_the_requested_sigma_and_is_reproducible() {
     let n = offsets.len() as f64;
     let mean = offsets.iter().sum::<f64>() / n;
     let std = (offsets.iter().map(|o| (o - mean).powi(2)).sum::<f64>() / n).sqrt();
-    assert!((std / sigma - 1.0).abs() < 0.03, "std {std} vs sigma {sigma}");
+    assert!(
+        (std / sigma - 1.0).abs() < 0.03,
+        "std {std} vs sigma {sigma}"
+    );
     assert!(mean.abs() < 4.0 * sigma / n.sqrt());
     let again = add_normal_noise(clean, sigma, 11);
     assert_eq!(again.positions(), noisy.positions());
-    assert_ne!(add_normal_noise(clean, sigma, 12).positions(), noisy.positions());
-    assert_eq!(add_normal_noise(clean, 0.0, 11).positions(), clean.positions());
+    assert_ne!(
+        add_normal_noise(clean, sigma, 12).positions(),
+        noisy.positions()
+    );
+    assert_eq!(
+        add_normal_noise(clean, 0.0, 11).positions(),
+        clean.positions()
+    );
 }

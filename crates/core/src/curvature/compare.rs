@@ -181,7 +181,10 @@ mod tests {
         let e = compare(&perfect(&truths), &truths, &[true; 20], 0.1);
         assert_eq!((e.k1_rel_rms, e.k2_rel_rms, e.rel_rms), (0.0, 0.0, 0.0));
         assert_eq!((e.sign_accuracy, e.missing, e.interior), (1.0, 0, 20));
-        assert_eq!((e.direction_median_deg, e.direction_vertices), (Some(0.0), 20));
+        assert_eq!(
+            (e.direction_median_deg, e.direction_vertices),
+            (Some(0.0), 20)
+        );
     }
 
     #[test]

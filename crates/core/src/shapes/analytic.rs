@@ -439,8 +439,8 @@ impl AnalyticSurface {
     /// ```
     /// use trimetric::shapes::{AnalyticSurface, Layout};
     /// let saddle = AnalyticSurface::standard("saddle").unwrap();
-    /// let test = saddle.mesh(10_000, Layout::Regular);
-    /// assert_eq!(test.mesh.vertex_count(), 100 * 100);
+    /// let test = saddle.mesh(101 * 101, Layout::Regular); // 100 × 100 cells
+    /// assert_eq!(test.mesh.vertex_count(), 101 * 101);
     /// let centre = test.mesh.positions().iter().position(|p| p.norm() < 1e-9).unwrap();
     /// assert!((test.truth[centre].k1 - 1.0).abs() < 1e-12);
     /// assert!(test.interior[centre] && !test.interior[0]);
@@ -519,7 +519,12 @@ impl AnalyticSurface {
             }
             AnalyticSurface::Torus { major, minor } => {
                 let around_tube = count((target * minor / major).sqrt(), 3.0);
-                torus(major, minor, count(target / around_tube as f64, 3.0), around_tube)
+                torus(
+                    major,
+                    minor,
+                    count(target / around_tube as f64, 3.0),
+                    around_tube,
+                )
             }
             AnalyticSurface::Saddle { half_width, a, b }
             | AnalyticSurface::Paraboloid { half_width, a, b } => {

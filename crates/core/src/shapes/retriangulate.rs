@@ -67,7 +67,8 @@ fn flip_one_edge(
             continue;
         }
         let p = |v: u32| positions[v as usize];
-        let opposite = angle_between(p(a) - p(c), p(b) - p(c)) + angle_between(p(a) - p(d), p(b) - p(d));
+        let opposite =
+            angle_between(p(a) - p(c), p(b) - p(c)) + angle_between(p(a) - p(d), p(b) - p(d));
         let (new_f, new_g) = ([a, d, c], [d, b, c]);
         if opposite <= std::f64::consts::PI + 1e-12
             || !faces_up(positions, new_f, normal)
