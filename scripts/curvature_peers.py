@@ -40,8 +40,11 @@ pymeshlab `compute_curvature_principal_directions_per_vertex` with methods 'Quad
 'Taubin approximation' (values of 1e7 at some vertices of the unit sphere, and a "double free
 or corruption" abort in one of our runs), 'Principal Component Analysis' and 'Normal Cycles'
 (values of another scale on the unit sphere: -826 and 0.0087). pymeshlab writes one curvature to the vertex
-quality per run, so each setting runs twice (min and max) and its time is that of one run;
-its dir1 goes with 'Min Curvature' and dir2 with 'Max Curvature' (measured on the torus).
+quality per run, so each setting runs twice (min and max) and its time is that of one run.
+Which of its dir1/dir2 belongs to its max curvature is not consistent (dir2 on the torus and
+saddle, dir1 on the cylinder with 'Quadric Fitting'), so its "dir" is the better of the two
+pairings per mesh (in its favour). Each pymeshlab call runs in a forked child: it aborts with
+"double free or corruption" on some meshes, which then count as failed for that setting.
 "best" rows pick, per noise level, the setting with the lowest median rel over the surfaces
 (per layout). Times are seconds per vertex of the curvature call alone (the mesh already in
 memory); for trimetric the `seconds` of its --json summary when present, else the wall time
@@ -132,12 +135,26 @@ def compare(est, truth, flat):
     est_class = classes(est["k1"], est["k2"], flat)
     true_class = classes(truth["k1"], truth["k2"], flat)
     sign = float(np.mean(est_class[interior] == true_class[interior]))
+    directions = [median_angle(est[k], truth, ok, flat) for k in ("d1", "d1_alt") if k in est]
+    directions = [d for d in directions if d is not None]
+    return {
+        "rel": 0.5 * (k1r + k2r),
+        "k1": k1r,
+        "k2": k2r,
+        "sign": sign,
+        "dir": min(directions) if directions else None,
+        "missing": int(interior.sum() - ok.sum()),
+    }
+
+
+def median_angle(d1, truth, ok, flat):
+    """Median angle (degrees, modulo sign) of d1 to the true k1 direction where anisotropic."""
     direction = None
-    if est.get("d1") is not None:
+    if d1 is not None:
         gap = truth["k1"] - truth["k2"]
         big = np.maximum(np.abs(truth["k1"]), np.abs(truth["k2"]))
         use = ok & (gap >= flat) & (gap >= DIRECTION_MIN_ANISOTROPY * big)
-        d = est["d1"][use]
+        d = d1[use]
         t = truth["d1"][use]
         norms = np.linalg.norm(d, axis=1)
         good = norms > 0
@@ -146,14 +163,7 @@ def compare(est, truth, flat):
             cross = np.linalg.norm(np.cross(d, t), axis=1)
             angles = np.degrees(np.arctan2(cross, np.abs(np.sum(d * t, axis=1))))
             direction = float(np.median(angles))
-    return {
-        "rel": 0.5 * (k1r + k2r),
-        "k1": k1r,
-        "k2": k2r,
-        "sign": sign,
-        "dir": direction,
-        "missing": int(interior.sum() - ok.sum()),
-    }
+    return direction
 
 
 def ordered(a, b, da, db, sign):
@@ -188,13 +198,45 @@ class Quiet:
 class Method:
     """One tool with one setting: raw(mesh) -> (a, b, da, db) and its time in seconds."""
 
-    def __init__(self, name, family, run):
+    def __init__(self, name, family, run, ambiguous_pairing=False):
         self.name, self.family, self.run = name, family, run
+        self.ambiguous_pairing = ambiguous_pairing
         self.sign = 1.0
 
     def estimate(self, mesh):
         a, b, da, db, seconds = self.run(mesh)
-        return ordered(a, b, da, db, self.sign), seconds
+        est = ordered(a, b, da, db, self.sign)
+        if self.ambiguous_pairing:
+            est["d1_alt"] = ordered(a, b, db, da, self.sign)["d1"]
+        return est, seconds
+
+
+def isolated(fn, *args):
+    """fn(*args) in a forked child, so that a crash (pymeshlab aborts with "double free or
+    corruption" on some meshes) fails one case instead of the whole run."""
+    import multiprocessing as mp
+    import pickle
+
+    ctx = mp.get_context("fork")
+    parent, child = ctx.Pipe(duplex=False)
+
+    def target():
+        try:
+            child.send_bytes(pickle.dumps(("ok", fn(*args))))
+        except Exception as e:  # reported in the parent
+            child.send_bytes(pickle.dumps(("error", repr(e))))
+
+    proc = ctx.Process(target=target)
+    proc.start()
+    child.close()
+    try:
+        status, value = pickle.loads(parent.recv_bytes())
+    except EOFError:
+        status, value = "error", "crashed"
+    proc.join()
+    if status != "ok":
+        raise RuntimeError(f"{value} (exit code {proc.exitcode})")
+    return value
 
 
 def libigl_methods():
@@ -217,6 +259,9 @@ def pymeshlab_methods():
 
     def make(label, method, scale=None):
         def run(mesh):
+            return isolated(run_here, mesh)
+
+        def run_here(mesh):
             ms = pymeshlab.MeshSet()
             ms.add_mesh(pymeshlab.Mesh(mesh["V"], mesh["F"]))
             kwargs = {"method": method, "autoclean": False}
@@ -235,12 +280,11 @@ def pymeshlab_methods():
             m = ms.current_mesh()
             if m.vertex_number() != len(mesh["V"]):
                 raise RuntimeError("pymeshlab changed the vertex count")
-            # Its dir1 is the direction of 'Min Curvature' (the other pairing is 90° off).
-            d_min = m.vertex_curvature_principal_dir1_matrix().copy()
-            d_max = m.vertex_curvature_principal_dir2_matrix().copy()
-            return out["Max Curvature"], out["Min Curvature"], d_max, d_min, seconds
+            d1 = m.vertex_curvature_principal_dir1_matrix().copy()
+            d2 = m.vertex_curvature_principal_dir2_matrix().copy()
+            return out["Max Curvature"], out["Min Curvature"], d2, d1, seconds
 
-        return Method(label, "pymeshlab", run)
+        return Method(label, "pymeshlab", run, ambiguous_pairing=True)
 
     methods = [make("pml quadric", "Quadric Fitting")]
     methods += [

@@ -19,7 +19,7 @@ const MAX_VERTICES: usize = 20_000_000;
 const MAX_SUBDIVISIONS: u32 = 10;
 
 /// Decorrelates the noise from the jitter when both use --seed.
-const NOISE_SEED_OFFSET: u64 = 0x5EED_0F_0015E;
+const NOISE_SEED_OFFSET: u64 = 0x5EED_0F0F_0015;
 
 pub fn run(args: ShapeArgs, mut steps: Steps) -> Result<()> {
     let surface = analytic_surface(args.kind);
