@@ -2,6 +2,7 @@
 
 mod common;
 mod connectivity;
+mod curvature_baselines;
 mod geodesic;
 mod io;
 mod properties;

@@ -37,6 +37,16 @@ impl VertexCurvature {
         std::f64::consts::FRAC_2_PI * (self.k1 + self.k2).atan2(self.k1 - self.k2)
     }
 
+    /// Whether every number in the estimate is finite (the estimators never return others).
+    pub(crate) fn is_finite(&self) -> bool {
+        self.k1.is_finite()
+            && self.k2.is_finite()
+            && self.normal.is_finite()
+            && self
+                .directions
+                .is_none_or(|[d1, d2]| d1.is_finite() && d2.is_finite())
+    }
+
     /// Koenderink's curvedness `sqrt((k1² + k2²) / 2)`, the amount of bending.
     pub fn curvedness(&self) -> f64 {
         (0.5 * (self.k1 * self.k1 + self.k2 * self.k2)).sqrt()
