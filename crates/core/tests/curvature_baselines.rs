@@ -160,7 +160,7 @@ fn clean_surfaces_within_known_accuracy() {
             let field = estimate(&s.mesh, method).unwrap();
             let error = relative_error(s, &field);
             line += &format!("{:>10.3}%", 100.0 * error);
-            if !(error <= bound) {
+            if error.is_nan() || error > bound {
                 failures.push(format!(
                     "{} on {}: {error} > {bound}",
                     method.name(),

@@ -81,7 +81,7 @@ fn star(mesh: &TriMesh, cotangents: &[[f64; 3]], v: u32) -> Star {
 /// or normal.
 fn curvature(star: &Star, normal: Vec3) -> Option<VertexCurvature> {
     let normal = normal.normalized()?;
-    if !(star.area > 0.0) {
+    if star.area.is_nan() || star.area <= 0.0 {
         return None;
     }
     let mean_normal = star.laplacian / (2.0 * star.area);

@@ -43,6 +43,7 @@ impl<const MAX: usize> Lsq<MAX> {
     }
 
     /// Adds the row `a · x ≈ b` with weight `w` (only the first `n` entries of `a` are read).
+    #[allow(clippy::needless_range_loop)] // indices as in the formulas
     pub fn add(&mut self, a: &[f64], b: f64, w: f64) {
         let n = self.n;
         for i in 0..n {
@@ -57,6 +58,7 @@ impl<const MAX: usize> Lsq<MAX> {
 
     /// The solution, or `None` when the system is rank-deficient (fewer independent rows
     /// than unknowns, to a relative pivot tolerance of 1e-12) or not finite.
+    #[allow(clippy::needless_range_loop)] // indices as in the Cholesky formulas
     pub fn solve(&self) -> Option<[f64; MAX]> {
         let n = self.n;
         let mut l = [[0.0; MAX]; MAX];

@@ -105,7 +105,7 @@ fn average(
         sum[2] += weight * n;
         total += weight;
     }
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         return None;
     }
     let [l, m, n] = sum.map(|x| x / total);

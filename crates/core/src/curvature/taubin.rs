@@ -73,7 +73,7 @@ fn tensor(mesh: &TriMesh, v: u32, normal: Vec3, edges: &[(u32, f64)]) -> Option<
         m[2] += w * kappa * cv * cv;
         total += w;
     }
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         return None;
     }
     let [a, b, c] = m.map(|x| x / total);
