@@ -48,7 +48,7 @@ use crate::mesh::{ClusterBuilder, RingCluster, TriMesh};
 /// | [`Taubin`](Method::Taubin) | integral of directional curvatures over the 1-ring | yes | Taubin 1995 |
 /// | [`Cotan`](Method::Cotan) | cotangent mean curvature and angle-defect Gaussian curvature | no | Meyer et al. 2003 |
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
+#[serde(tag = "method", rename_all = "kebab-case")]
 pub enum Method {
     /// Quadric fitting in the vertex-normal frame ([`QuadricOptions`]).
     Quadric(QuadricOptions),

@@ -78,11 +78,11 @@ impl ClusterBuilder {
     /// ```
     /// use trimetric::shapes;
     /// use trimetric::mesh::{ClusterBuilder, RingCluster};
-    /// let mesh = shapes::plane_grid(21, 21, 2.0, 2.0); // spacing 0.1
+    /// let mesh = shapes::plane_grid(20, 20, 2.0, 2.0); // spacing 0.1, vertex 220 at (0, 0)
     /// let conn = mesh.connectivity();
     /// let mut builder = ClusterBuilder::new(conn);
     /// let (mut ball, mut ring) = (RingCluster::default(), RingCluster::default());
-    /// builder.build_ball(conn, mesh.positions(), 220, 0.25, &mut ball);
+    /// builder.build_ball(conn, mesh.positions(), 220, 0.15, &mut ball);
     /// builder.build(conn, 220, 3, &mut ring);
     /// assert!(ball.vertices.len() > 13 && ball.vertices.len() < ring.vertices.len());
     /// ```
