@@ -44,14 +44,15 @@ pub struct CurvatureArgs {
     /// Estimator.
     #[arg(long, value_enum, default_value_t = CurvatureMethod::SectionsFit)]
     pub method: CurvatureMethod,
-    /// Neighbourhood: ring cluster of this order (sections default 3; sections-fit default:
-    /// a radius adapted to the mesh's noise).
+    /// Neighbourhood: ring cluster of this order (sections default 3, quadric and jet 2;
+    /// sections-fit default: a radius adapted to the mesh's noise).
     #[arg(long, conflicts_with = "radius")]
     pub rings: Option<u8>,
     /// Neighbourhood: ball of this radius, in the mesh's units.
     #[arg(long)]
     pub radius: Option<f64>,
-    /// Polynomial degree of the fits (sections 2..5, default 2; sections-fit default 4).
+    /// Polynomial degree of the fits (sections 2..5, default 2; sections-fit default 4; jet
+    /// 2..4, default 2).
     #[arg(long)]
     pub degree: Option<u8>,
     /// Number of cutting planes over [0, π) (sections default 36, sections-fit 18).
@@ -76,6 +77,16 @@ pub enum CurvatureMethod {
     /// Normal sections with Euler's formula fitted to all of them, normal refinement, chord
     /// correction and a noise-adapted radius (our successor).
     SectionsFit,
+    /// Quadric fitting over a neighbourhood (as libigl principal_curvature; default 2 rings).
+    Quadric,
+    /// Osculating jet of degree 2..4 (Cazals-Pouget; default degree 2 over 2 rings).
+    Jet,
+    /// Per-face curvature tensors (Rusinkiewicz 2004).
+    Rusinkiewicz,
+    /// 1-ring curvature tensor (Taubin 1995).
+    Taubin,
+    /// Cotangent mean curvature and angle-defect Gaussian curvature (Meyer et al. 2003).
+    Cotan,
 }
 
 #[derive(Debug, Args)]

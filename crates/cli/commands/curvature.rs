@@ -7,8 +7,8 @@ use std::time::Instant;
 use anyhow::{bail, Result};
 use serde_json::json;
 use trimetric::curvature::{
-    self, default_flat_threshold, export, Class, CurvatureField, Flags, Method, Neighbourhood,
-    SectionsFitOptions, SectionsOptions,
+    self, default_flat_threshold, export, Class, CurvatureField, Flags, JetOptions, Method,
+    Neighbourhood, QuadricOptions, SectionsFitOptions, SectionsOptions,
 };
 use trimetric::io;
 use trimetric::TriMesh;
@@ -87,6 +87,24 @@ fn method(args: &CurvatureArgs) -> Result<Method> {
                 ..d
             })
         }
+        CurvatureMethod::Quadric => {
+            let d = QuadricOptions::default();
+            Method::Quadric(QuadricOptions {
+                neighbourhood: neighbourhood.unwrap_or(d.neighbourhood),
+                ..d
+            })
+        }
+        CurvatureMethod::Jet => {
+            let d = JetOptions::default();
+            Method::Jet(JetOptions {
+                neighbourhood: neighbourhood.unwrap_or(d.neighbourhood),
+                degree: args.degree.unwrap_or(d.degree),
+                ..d
+            })
+        }
+        CurvatureMethod::Rusinkiewicz => Method::Rusinkiewicz,
+        CurvatureMethod::Taubin => Method::Taubin,
+        CurvatureMethod::Cotan => Method::Cotan,
     })
 }
 
