@@ -4,6 +4,7 @@ mod common;
 mod connectivity;
 mod curvature_baselines;
 mod curvature_bench;
+mod curvature_sections;
 mod geodesic;
 mod io;
 mod properties;
