@@ -190,8 +190,7 @@ fn reversed_faces_flip_the_signs() {
             .collect(),
     )
     .unwrap();
-    // The paper's max/min over sampled planes reacts more to such ties than the fit.
-    for (method, rel) in [(paper(), 1e-3), (successor(), 1e-3)] {
+    for (method, rel) in [(paper(), 1e-9), (successor(), 1e-9)] {
         let a = estimate(&test.mesh, &method).unwrap();
         let b = estimate(&flipped, &method).unwrap();
         let diffs: Vec<f64> = a
@@ -206,7 +205,7 @@ fn reversed_faces_flip_the_signs() {
         let worst = diffs.iter().copied().fold(0.0, f64::max);
         let typical = median(diffs);
         assert!(
-            typical < rel && worst < 50.0 * rel,
+            typical < rel && worst < 5e-2,
             "{}: median {typical}, worst {worst}",
             method.name()
         );
@@ -228,7 +227,7 @@ fn a_rigid_motion_changes_nothing() {
         test.mesh.faces().to_vec(),
     )
     .unwrap();
-    for (method, rel) in [(paper(), 5e-3), (successor(), 1e-3)] {
+    for (method, rel) in [(paper(), 1e-9), (successor(), 1e-9)] {
         let a = estimate(&test.mesh, &method).unwrap();
         let b = estimate(&moved, &method).unwrap();
         let diffs: Vec<f64> = a
@@ -243,7 +242,7 @@ fn a_rigid_motion_changes_nothing() {
         let worst = diffs.iter().copied().fold(0.0, f64::max);
         let typical = median(diffs);
         assert!(
-            typical < rel && worst < 50.0 * rel,
+            typical < rel && worst < 5e-2,
             "{}: median {typical}, worst {worst}",
             method.name()
         );

@@ -48,6 +48,20 @@ impl Frame {
         }
     }
 
+    /// A frame around the unit normal `n` whose `e1` is the tangent part of `reference`
+    /// (e.g. the direction to a neighbour): attached to the mesh, so it moves with the mesh
+    /// under rigid motions. Falls back to [`Frame::from_normal`] if `reference` is normal.
+    pub fn with_reference(n: Vec3, reference: Vec3) -> Frame {
+        match (reference - n * reference.dot(n)).normalized() {
+            Some(e1) => Frame {
+                e1,
+                e2: n.cross(e1),
+                n,
+            },
+            None => Frame::from_normal(n),
+        }
+    }
+
     /// Coordinates `(u, v, h)` of `d` (a vector from the frame's origin) in the frame.
     pub fn local(&self, d: Vec3) -> [f64; 3] {
         [d.dot(self.e1), d.dot(self.e2), d.dot(self.n)]

@@ -278,7 +278,7 @@ fn vertex_offset(
         return None;
     }
     let reach = recipe.reach(mesh, s, v);
-    let frame = Frame::from_normal(normals[v as usize]);
+    let frame = vertex_frame(mesh, v, normals[v as usize]);
     sample_sections(mesh, v, &frame, reach, s);
     fit_sections(recipe, s, None);
     let form = euler_fit(&s.sections)?.form;
@@ -377,7 +377,7 @@ fn estimate_vertex(
     if normal == Vec3::ZERO {
         return (None, flags);
     }
-    let mut frame = Frame::from_normal(normal);
+    let mut frame = vertex_frame(mesh, v, normal);
     let mut form = None;
     let mut passes = 1 + usize::from(recipe.refine_normal || recipe.chord_correction);
     let mut pass = 0;
@@ -411,6 +411,16 @@ fn estimate_vertex(
     }
     let [l, m, n] = form.unwrap_or([f64::NAN; 3]);
     (frame.principal(l, m, n), flags)
+}
+
+/// The frame of `v` with normal `n`, its first tangent towards `v`'s lowest-numbered
+/// neighbour, so that the cutting planes are attached to the mesh: the results do not change
+/// under rigid motions or when the faces are reversed (only the signs flip).
+fn vertex_frame(mesh: &TriMesh, v: u32, n: Vec3) -> Frame {
+    match mesh.connectivity().neighbors(v).min() {
+        Some(w) => Frame::with_reference(n, mesh.position(w) - mesh.position(v)),
+        None => Frame::from_normal(n),
+    }
 }
 
 /// Largest number of faces one walk crosses (a guard against cycling on tiny closed meshes).
