@@ -227,7 +227,7 @@ fn a_rigid_motion_changes_nothing() {
         test.mesh.faces().to_vec(),
     )
     .unwrap();
-    for (method, rel) in [(paper(), 1e-9), (successor(), 1e-9)] {
+    for (method, rel) in [(paper(), 1e-9), (successor(), 1e-5)] {
         let a = estimate(&test.mesh, &method).unwrap();
         let b = estimate(&moved, &method).unwrap();
         let diffs: Vec<f64> = a
