@@ -16,6 +16,8 @@
 //! - [`io`]: PLY, OBJ, STL, OFF readers and writers, CSV of per-vertex values.
 //! - [`validate`], [`repair`]: find what is wrong with a mesh, fix what is safe to fix.
 //! - [`shapes`]: analytic test surfaces (spheres, planes, cylinders, tori, ...).
+//! - [`kriging`]: DACE kriging models (fit, predict with MSE and gradients, JSON) and
+//!   compact kriged models of surface regions.
 //!
 //! ## Conventions
 //! - Geometry is `f64`, indices are `u32`.
@@ -33,6 +35,7 @@ pub mod error;
 pub mod geodesic;
 pub mod geometry;
 pub mod io;
+pub mod kriging;
 pub mod laplacian;
 pub mod math;
 pub mod mesh;

@@ -6,13 +6,24 @@ use trimetric::{TriMesh, Vec3};
 
 /// `../shared/data` next to the repository (or `$TRIMETRIC_SHARED_DATA`), if present.
 pub fn shared_data() -> Option<PathBuf> {
-    let dir = std::env::var_os("TRIMETRIC_SHARED_DATA")
+    shared_dir("TRIMETRIC_SHARED_DATA", "data")
+}
+
+/// `../shared/reference` next to the repository (or `$TRIMETRIC_SHARED_REFERENCE`), if
+/// present.
+pub fn shared_reference() -> Option<PathBuf> {
+    shared_dir("TRIMETRIC_SHARED_REFERENCE", "reference")
+}
+
+/// `../shared/<name>` (or the directory in `$<var>`), with a note when it is absent.
+fn shared_dir(var: &str, name: &str) -> Option<PathBuf> {
+    let dir = std::env::var_os(var)
         .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data"));
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared").join(name));
     if dir.is_dir() {
         Some(dir)
     } else {
-        eprintln!("skipping: shared test data not found at {}", dir.display());
+        eprintln!("skipping: shared {name} not found at {}", dir.display());
         None
     }
 }

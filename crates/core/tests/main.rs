@@ -4,6 +4,7 @@ mod common;
 mod connectivity;
 mod geodesic;
 mod io;
+mod kriging;
 mod properties;
 mod repair;
 mod shared_data;

@@ -1,0 +1,1 @@
+//! Surface regions by kriging (placeholder until written).
