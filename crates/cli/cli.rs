@@ -31,6 +31,8 @@ pub enum Command {
     Shape(ShapeArgs),
     /// Geodesic distances from sources, and shortest paths to targets.
     Geodesic(GeodesicArgs),
+    /// Kriging (DACE) surrogate models: fit, predict, and compact surface-region models.
+    Krige(KrigeArgs),
 }
 
 #[derive(Debug, Args)]
@@ -173,4 +175,118 @@ pub enum HeatBoundary {
     Dirichlet,
     /// The mean of both (Crane et al.'s recommendation).
     Average,
+}
+
+#[derive(Debug, Args)]
+pub struct KrigeArgs {
+    #[command(subcommand)]
+    pub command: KrigeCommand,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum KrigeCommand {
+    /// Fit a kriging model to a CSV table (header; inputs, then the output column).
+    Fit(KrigeFitArgs),
+    /// Predict at the points of a CSV table: columns inputs, `prediction`, `mse`.
+    Predict(KrigePredictArgs),
+    /// Represent a region of a mesh by a kriged height field with few parameters.
+    Surface(KrigeSurfaceArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct KrigeFitArgs {
+    /// CSV data: a header line, then rows of numbers; the last column (or `--output`) is
+    /// the response, the others are inputs.
+    pub data: PathBuf,
+    /// The output column by name (default: the last column).
+    #[arg(long = "output", value_name = "NAME")]
+    pub output_column: Option<String>,
+    /// Regression trend: none, 0, 1 or 2 (DACE's regpoly0/1/2).
+    #[arg(long, default_value = "0")]
+    pub regression: String,
+    /// Correlation model.
+    #[arg(long, default_value = "gauss")]
+    pub correlation: String,
+    /// Fixed θ: one value (isotropic) or one per input, comma-separated (expg: plus the
+    /// power).
+    #[arg(long, conflicts_with = "theta_bounds", value_name = "T")]
+    pub theta: Option<String>,
+    /// Bounds of the maximum-likelihood search for θ.
+    #[arg(long, value_name = "LO,HI", default_value = "1e-4,100")]
+    pub theta_bounds: String,
+    /// One θ for all inputs (in the search).
+    #[arg(long)]
+    pub isotropic: bool,
+    /// Nugget added to R's diagonal: `auto` (estimated by maximum likelihood) or a value;
+    /// default DACE's (10 + m)·eps.
+    #[arg(long, value_name = "auto|V")]
+    pub nugget: Option<String>,
+    /// θ search: DACE's boxmin, or multistart quasi-Newton with the likelihood gradient.
+    #[arg(long, value_enum, default_value_t = KrigeSearch::Multistart)]
+    pub search: KrigeSearch,
+    /// Multistart: starting points.
+    #[arg(long, default_value_t = 12)]
+    pub starts: usize,
+    /// Where to write the model (JSON).
+    #[arg(short = 'o', long = "out")]
+    pub out: PathBuf,
+    /// Print a JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum KrigeSearch {
+    /// DACE's Hooke–Jeeves-like pattern search (reproduces dacefit).
+    Boxmin,
+    /// Multistart projected BFGS in log θ.
+    Multistart,
+}
+
+#[derive(Debug, Args)]
+pub struct KrigePredictArgs {
+    /// A model written by `krige fit`.
+    pub model: PathBuf,
+    /// CSV points: a header; the model's input columns by name, or exactly as many columns
+    /// as the model has inputs.
+    pub points: PathBuf,
+    /// Where to write the predictions (CSV).
+    #[arg(short = 'o', long = "out")]
+    pub out: PathBuf,
+    /// Add the gradient columns `d_prediction_d<input>`.
+    #[arg(long)]
+    pub gradient: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct KrigeSurfaceArgs {
+    /// Mesh file.
+    pub mesh: PathBuf,
+    /// The region: `vertices:FILE` (one index per line, or CSV), `ball:x,y,z,r` (within
+    /// Euclidean radius r of the closest surface point, connected) or `geodesic:P,r` (P is
+    /// `v123` or `x,y,z`).
+    #[arg(long, allow_hyphen_values = true)]
+    pub region: String,
+    /// Stop before the model has more than N parameters.
+    #[arg(long, value_name = "N")]
+    pub max_params: Option<usize>,
+    /// Stop once the RMS height error is at most R (mesh units; default 0.1 without
+    /// --max-params).
+    #[arg(long, value_name = "R")]
+    pub rms: Option<f64>,
+    /// Regression trend of the height field.
+    #[arg(long, default_value = "2")]
+    pub regression: String,
+    /// Correlation model.
+    #[arg(long, default_value = "gauss")]
+    pub correlation: String,
+    /// Where to write the surface model (JSON).
+    #[arg(short = 'o', long = "out")]
+    pub out: PathBuf,
+    /// Also write the region with its vertices on the model surface (.ply, .obj, ...).
+    #[arg(long)]
+    pub mesh_out: Option<PathBuf>,
+    /// Print a JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
 }

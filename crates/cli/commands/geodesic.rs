@@ -162,7 +162,7 @@ fn method(args: &GeodesicArgs) -> Method {
 }
 
 /// `v123`, `123` (a vertex) or `x,y,z` (snapped to the closest surface point).
-fn parse_point(
+pub(super) fn parse_point(
     mesh: &TriMesh,
     index: &mut Option<SurfaceIndex>,
     text: &str,

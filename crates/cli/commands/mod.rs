@@ -4,6 +4,7 @@ mod convert;
 mod demo;
 mod geodesic;
 mod info;
+mod krige;
 mod repair;
 mod shape;
 
@@ -26,6 +27,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Demo(a) => demo::run(a, steps),
         Command::Shape(a) => shape::run(a, steps),
         Command::Geodesic(a) => geodesic::run(a, steps),
+        Command::Krige(a) => krige::run(a, steps),
     }
 }
 

@@ -73,7 +73,7 @@ pub(crate) fn correlation_matrix(
 ) -> Vec<f64> {
     let m = design.len();
     let mut r = vec![0.0; m * m];
-    r.par_chunks_mut(m).enumerate().for_each(|(j, col)| {
+    let column = |(j, col): (usize, &mut [f64])| {
         let xj = design.site(j);
         let mut d = vec![0.0; design.dims];
         col[j] = 1.0 + nugget;
@@ -83,8 +83,26 @@ pub(crate) fn correlation_matrix(
             }
             *out = correlation.value(theta, &d);
         }
-    });
+    };
+    if m >= PARALLEL_SITES {
+        r.par_chunks_mut(m).enumerate().for_each(column);
+    } else {
+        r.chunks_mut(m).enumerate().for_each(column);
+    }
     r
+}
+
+/// From this many sites on, matrices are built and factored in parallel.
+pub(crate) const PARALLEL_SITES: usize = 600;
+
+/// The parallelism for dense linear algebra on `m` sites: sequential for small problems,
+/// where threads cost more than they save.
+pub(crate) fn parallelism(m: usize) -> Par {
+    if m >= PARALLEL_SITES {
+        Par::rayon(0)
+    } else {
+        Par::Seq
+    }
 }
 
 /// The 2-norm condition number of R + nugget·I from its eigenvalues (∞ when not positive
@@ -218,9 +236,7 @@ pub(crate) fn log_psi_gradient(
     let weight = |i: usize, j: usize| rinv[(i, j)] - gamma[i] * gamma[j] / s2;
     let nugget = (0..m).map(|i| weight(i, i)).sum::<f64>() / m as f64;
     let k = theta.len();
-    let sum = (0..m)
-        .into_par_iter()
-        .map(|j| {
+    let column = |j: usize| {
             let mut acc = vec![0.0; k];
             let mut d = vec![0.0; design.dims];
             let mut grad = vec![0.0; k];
@@ -236,11 +252,13 @@ pub(crate) fn log_psi_gradient(
                 }
             }
             acc
-        })
-        .reduce(
-            || vec![0.0; k],
-            |a, b| a.iter().zip(&b).map(|(x, y)| x + y).collect(),
-        );
+    };
+    let add = |a: Vec<f64>, b: Vec<f64>| a.iter().zip(&b).map(|(x, y)| x + y).collect();
+    let sum = if m >= PARALLEL_SITES {
+        (0..m).into_par_iter().map(column).reduce(|| vec![0.0; k], add)
+    } else {
+        (0..m).map(column).fold(vec![0.0; k], add)
+    };
     let grad = sum.iter().map(|v| 2.0 * v / m as f64).collect();
     (grad, nugget)
 }

@@ -36,10 +36,11 @@ mod model;
 mod regression;
 mod search;
 pub mod surface;
+mod table;
 
 use std::time::Instant;
 
-use faer::Par;
+
 use serde::Serialize;
 
 pub use correlation::Correlation;
@@ -47,6 +48,7 @@ pub use design::Scaling;
 pub use model::{dace_nugget, log_likelihood, Kriging, ModelFile, Prediction, PredictionGradient, FORMAT, VERSION};
 pub use regression::Regression;
 pub use search::MultistartOptions;
+pub use table::Table;
 
 use crate::{Error, Result};
 use design::Design;
@@ -217,7 +219,7 @@ pub fn fit(sites: &[f64], dims: usize, responses: &[f64], options: &FitOptions) 
     let (layout, lo, up) = search_box(&design, correlation, bounds, options.nugget)?;
     let (best, report) = match options.search {
         Search::Boxmin => {
-            let obj = Objective::new(&design, layout.clone(), Par::rayon(0));
+            let obj = Objective::new(&design, layout.clone(), factor::parallelism(m));
             let t0 = bounds.start.clone().unwrap_or_else(|| vec![f64::NAN; lo.len()]);
             if t0.len() != lo.len() {
                 return Err(Error::InvalidInput(format!(
@@ -254,10 +256,10 @@ fn multistart(
     started: Instant,
 ) -> (Optimum, FitReport) {
     let m = design.len();
-    let full = Objective::new(design, layout.clone(), Par::rayon(0));
+    let full = Objective::new(design, layout.clone(), factor::parallelism(m));
     let (optima, subset_evaluations, subset_size) = if m > options.subset {
         let sub = design.subset(&design.farthest_points(options.subset));
-        let obj = Objective::new(&sub, layout.clone(), Par::rayon(0));
+        let obj = Objective::new(&sub, layout.clone(), factor::parallelism(sub.len()));
         let first = search::multistart(&obj, lo, up, options);
         let starts: Vec<Vec<f64>> = first.iter().take(options.refine.max(1)).map(|o| o.t.clone()).collect();
         let refined = search::refine(&full, &starts, lo, up, options.max_iterations);

@@ -56,6 +56,12 @@ pub struct ModelFile {
     pub psi: f64,
     /// −(m/2)(ln ψ + 1 + ln 2π).
     pub log_likelihood: f64,
+    /// Names of the inputs (for tables of points), when known.
+    #[serde(default)]
+    pub inputs: Vec<String>,
+    /// Name of the output, when known.
+    #[serde(default)]
+    pub output: String,
 }
 
 /// A prediction and its mean squared error (the kriging variance), in original units.
@@ -148,7 +154,8 @@ impl Kriging {
                 )));
             }
         }
-        let factors = factor::factorise(&design, correlation, &full, nugget, Par::rayon(0))
+        let par = factor::parallelism(design.len());
+        let factors = factor::factorise(&design, correlation, &full, nugget, par)
             .map_err(|f| failure_error(&design, correlation, &full, nugget, f))?;
         let m = design.len();
         let sites = design.sites.chunks_exact(design.dims).map(<[f64]>::to_vec);
@@ -166,6 +173,8 @@ impl Kriging {
             sigma2: factors.sigma2 * design.scaling.output_std.powi(2),
             psi: factors.psi(),
             log_likelihood: log_likelihood(m, factors.log_psi()),
+            inputs: Vec::new(),
+            output: String::new(),
         };
         Ok(Kriging {
             file,
@@ -178,6 +187,21 @@ impl Kriging {
     /// The model's parameters and fitted quantities, as written to JSON.
     pub fn file(&self) -> &ModelFile {
         &self.file
+    }
+
+    /// Names the inputs and the output (kept in the JSON file, used to pick the columns of
+    /// tables of points). Fails when the number of inputs does not match.
+    pub fn set_names(&mut self, inputs: Vec<String>, output: String) -> Result<()> {
+        if inputs.len() != self.dims() {
+            return Err(Error::InvalidInput(format!(
+                "kriging: {} input names for a model of {} inputs",
+                inputs.len(),
+                self.dims()
+            )));
+        }
+        self.file.inputs = inputs;
+        self.file.output = output;
+        Ok(())
     }
 
     /// The number of inputs.
@@ -209,7 +233,7 @@ impl Kriging {
             self.file.correlation,
             &self.theta,
             &self.factors,
-            Par::rayon(0),
+            factor::parallelism(self.len()),
         );
         let scales = self.file.theta.len() - usize::from(self.file.correlation.has_power());
         let mut g = super::search::collapse_gradient(&g_full, scales, self.dims());
@@ -334,7 +358,11 @@ impl Kriging {
         }
         let sites: Vec<f64> = file.design_sites.concat();
         let design = Design::new(&sites, dims, &file.responses, file.regression)?;
-        Kriging::from_design(design, file.correlation, &file.theta, file.nugget)
+        let mut model = Kriging::from_design(design, file.correlation, &file.theta, file.nugget)?;
+        if !file.inputs.is_empty() {
+            model.set_names(file.inputs.clone(), file.output.clone())?;
+        }
+        Ok(model)
     }
 
     /// Writes the model to a JSON file atomically.

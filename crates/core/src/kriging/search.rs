@@ -5,6 +5,7 @@
 //! whichever of these are searched. A θ at which R is not positive definite counts as +∞.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 use faer::Par;
 
@@ -36,8 +37,11 @@ impl Layout {
 pub(crate) struct Objective<'a> {
     pub design: &'a Design,
     pub layout: Layout,
-    pub evaluations: AtomicUsize,
-    pub par: Par,
+    evaluations: AtomicUsize,
+    par: Par,
+    /// The last successful fit, reused when the gradient is asked for at the same t (the
+    /// line search accepts a point by its value, then needs the gradient there).
+    last: Mutex<Option<(Vec<f64>, Vec<f64>, Factors)>>,
 }
 
 impl<'a> Objective<'a> {
@@ -48,10 +52,16 @@ impl<'a> Objective<'a> {
             layout,
             evaluations: AtomicUsize::new(0),
             par,
+            last: Mutex::new(None),
         }
     }
 
     fn factors(&self, t: &[f64]) -> Option<(Vec<f64>, Factors)> {
+        if let Ok(mut last) = self.last.lock() {
+            if last.as_ref().is_some_and(|(lt, _, _)| lt == t) {
+                return last.take().map(|(_, full, f)| (full, f));
+            }
+        }
         self.evaluations.fetch_add(1, Ordering::Relaxed);
         let (theta, nugget) = self.layout.split(t);
         let full = self.layout.correlation.expand_theta(&theta, self.design.dims)?;
@@ -61,7 +71,14 @@ impl<'a> Objective<'a> {
 
     /// ln ψ(t), +∞ where the fit fails.
     pub fn value(&self, t: &[f64]) -> f64 {
-        self.factors(t).map_or(f64::INFINITY, |(_, f)| f.log_psi())
+        let Some((full, f)) = self.factors(t) else {
+            return f64::INFINITY;
+        };
+        let value = f.log_psi();
+        if let Ok(mut last) = self.last.lock() {
+            *last = Some((t.to_vec(), full, f));
+        }
+        value
     }
 
     /// ln ψ and its gradient with respect to ln t (None where the fit fails).
@@ -301,7 +318,7 @@ pub(crate) fn multistart(
                 lo_u[j] + h * (up_u[j] - lo_u[j])
             })
             .collect();
-        if let Some(o) = local_search(obj, &u0, &lo_u, &up_u, options.max_iterations) {
+        if let Some(o) = local_search(obj, &u0, &lo_u, &up_u, options.max_iterations, &optima) {
             optima.push(o);
         }
     }
@@ -316,7 +333,7 @@ pub(crate) fn refine(obj: &Objective, starts: &[Vec<f64>], lo: &[f64], up: &[f64
         .iter()
         .filter_map(|t| {
             let u: Vec<f64> = t.iter().map(|v| v.ln()).collect();
-            local_search(obj, &u, &lo_u, &up_u, iterations)
+            local_search(obj, &u, &lo_u, &up_u, iterations, &[])
         })
         .collect();
     distinct(optima)
@@ -356,9 +373,23 @@ fn halton(i: usize, j: usize) -> f64 {
 /// Largest step in ln t per iteration (a factor e² in θ).
 const MAX_STEP: f64 = 2.0;
 
+/// Stop when an iteration gains less than this in the log-likelihood −(m/2) ln ψ: near the
+/// maximum the likelihood of an ill-conditioned R is only this smooth.
+const LIKELIHOOD_TOLERANCE: f64 = 1e-3;
+
 /// Projected BFGS on the box [lo, up] in u = ln t, with Armijo backtracking along the
 /// projected path. Variables at a bound whose gradient pushes outwards are held fixed.
-fn local_search(obj: &Objective, u0: &[f64], lo: &[f64], up: &[f64], max_iterations: usize) -> Option<Optimum> {
+/// A search that comes within 0.1 (in ln t) of one of the `known` optima, no better than it,
+/// stops there: it is on its way to the same optimum.
+fn local_search(
+    obj: &Objective,
+    u0: &[f64],
+    lo: &[f64],
+    up: &[f64],
+    max_iterations: usize,
+    known: &[Optimum],
+) -> Option<Optimum> {
+    let tolerance = 2.0 * LIKELIHOOD_TOLERANCE / obj.design.len() as f64;
     let q = u0.len();
     let clamp = |u: &[f64]| -> Vec<f64> { (0..q).map(|j| u[j].clamp(lo[j], up[j])).collect() };
     let t_of = |u: &[f64]| -> Vec<f64> { u.iter().map(|v| v.exp()).collect() };
@@ -406,7 +437,11 @@ fn local_search(obj: &Objective, u0: &[f64], lo: &[f64], up: &[f64], max_iterati
         x = xn;
         f = fv;
         g = gn;
-        if decrease.abs() < 1e-11 * (1.0 + f.abs()) {
+        let joins = known.iter().any(|k| {
+            f >= k.log_psi - tolerance
+                && k.t.iter().zip(&x).all(|(kt, xi)| (kt.ln() - xi).abs() < 0.1)
+        });
+        if decrease.abs() < tolerance || joins {
             break;
         }
     }
@@ -424,7 +459,7 @@ fn line_search(
     t_of: &dyn Fn(&[f64]) -> Vec<f64>,
 ) -> Option<(Vec<f64>, f64)> {
     let mut a = 1.0;
-    for _ in 0..20 {
+    for _ in 0..10 {
         let trial: Vec<f64> = x.iter().zip(p).map(|(xi, pi)| xi + a * pi).collect();
         let xn = clamp(&trial);
         let step: Vec<f64> = xn.iter().zip(x).map(|(a, b)| a - b).collect();
