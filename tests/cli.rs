@@ -260,3 +260,154 @@ fn geodesic_rejects_bad_points_without_writing() {
         assert!(!field.exists());
     }
 }
+
+/// A 2-D table `x1,x2,y` of a smooth function on a 6 × 6 grid.
+fn krige_table(dir: &Path) -> PathBuf {
+    let path = dir.join("data.csv");
+    let mut s = String::from("x1,x2,y\n");
+    for i in 0..6 {
+        for j in 0..6 {
+            let (x, y) = (f64::from(i) / 5.0, f64::from(j) / 5.0);
+            s.push_str(&format!("{x},{y},{}\n", (3.0 * x).sin() + y * y));
+        }
+    }
+    std::fs::write(&path, s).unwrap();
+    path
+}
+
+#[test]
+fn krige_fit_and_predict_round_trip() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = krige_table(dir.path());
+    let model = dir.path().join("model.json");
+    let o = trimetric(&[
+        "krige",
+        "fit",
+        data.to_str().unwrap(),
+        "--regression",
+        "1",
+        "-o",
+        model.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in [
+        "theta",
+        "beta",
+        "sigma2",
+        "log_likelihood",
+        "seconds",
+        "nugget",
+        "evaluations",
+    ] {
+        assert!(v.get(key).is_some(), "missing key {key}");
+    }
+    assert_eq!(v["theta"].as_array().unwrap().len(), 2);
+    let points = dir.path().join("points.csv");
+    std::fs::write(&points, "x2,x1\n0.4,0.2\n0.5,0.55\n").unwrap();
+    let out = dir.path().join("out.csv");
+    let o = trimetric(&[
+        "krige",
+        "predict",
+        model.to_str().unwrap(),
+        points.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("x1,x2,prediction,mse"));
+    // The site (0.2, 0.4) is interpolated.
+    let row: Vec<f64> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|c| c.parse().unwrap())
+        .collect();
+    assert_eq!(&row[..2], &[0.2, 0.4]);
+    assert!((row[2] - ((0.6f64).sin() + 0.16)).abs() < 1e-6, "{row:?}");
+    assert!(row[3].abs() < 1e-8);
+}
+
+#[test]
+fn krige_bad_csv_names_file_and_line_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = dir.path().join("bad.csv");
+    std::fs::write(&data, "x,y\n1,2\n2,oops\n").unwrap();
+    let model = dir.path().join("model.json");
+    let o = trimetric(&[
+        "krige",
+        "fit",
+        data.to_str().unwrap(),
+        "-o",
+        model.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(err.contains("bad.csv") && err.contains("line 3"), "{err}");
+    assert!(!model.exists());
+    // Duplicate sites: a clear error, nothing written.
+    std::fs::write(&data, "x,y\n1,2\n1,3\n2,5\n").unwrap();
+    let o = trimetric(&[
+        "krige",
+        "fit",
+        data.to_str().unwrap(),
+        "--theta",
+        "1",
+        "-o",
+        model.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("identical"), "{}", stderr(&o));
+    assert!(!model.exists());
+}
+
+#[test]
+fn krige_surface_reports_parameters_and_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = dir.path().join("nose.json");
+    let mesh_out = dir.path().join("nose.ply");
+    let o = trimetric(&[
+        "krige",
+        "surface",
+        sample().to_str().unwrap(),
+        "--region",
+        "geodesic:v11365,12",
+        "--max-params",
+        "150",
+        "-o",
+        model.to_str().unwrap(),
+        "--mesh-out",
+        mesh_out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in [
+        "vertices",
+        "support_points",
+        "parameters",
+        "rms",
+        "max_error",
+        "one_to_one",
+        "folded_faces",
+    ] {
+        assert!(v.get(key).is_some(), "missing key {key}");
+    }
+    assert!(v["parameters"].as_u64().unwrap() <= 150);
+    assert!(v["rms"].as_f64().unwrap() < 1.0);
+    assert!(model.exists() && mesh_out.exists());
+    let o = trimetric(&[
+        "krige",
+        "surface",
+        sample().to_str().unwrap(),
+        "--region",
+        "ball:1,2",
+        "-o",
+        model.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("ball:x,y,z,r"), "{}", stderr(&o));
+}

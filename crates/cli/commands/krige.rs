@@ -13,7 +13,9 @@ use trimetric::kriging::{
 };
 use trimetric::{SurfacePoint, Vec3};
 
-use crate::cli::{KrigeArgs, KrigeCommand, KrigeFitArgs, KrigePredictArgs, KrigeSearch, KrigeSurfaceArgs};
+use crate::cli::{
+    KrigeArgs, KrigeCommand, KrigeFitArgs, KrigePredictArgs, KrigeSearch, KrigeSurfaceArgs,
+};
 use crate::output;
 use crate::progress::Steps;
 
@@ -36,7 +38,10 @@ fn run_fit(args: KrigeFitArgs, mut steps: Steps) -> Result<()> {
     };
     let inputs: Vec<usize> = (0..table.names.len()).filter(|&i| i != target).collect();
     if inputs.is_empty() {
-        bail!("{}: need at least one input column besides the output", args.data.display());
+        bail!(
+            "{}: need at least one input column besides the output",
+            args.data.display()
+        );
     }
     let sites = table.select(&inputs);
     let values = table.select(&[target]);
@@ -83,7 +88,11 @@ fn run_fit(args: KrigeFitArgs, mut steps: Steps) -> Result<()> {
         r.seconds
     )?;
     writeln!(s, "  theta {:?}  nugget {:.3e}", f.theta, f.nugget)?;
-    writeln!(s, "  log-likelihood {:.6}  (psi {:.6e}, sigma2 {:.6e})", f.log_likelihood, f.psi, f.sigma2)?;
+    writeln!(
+        s,
+        "  log-likelihood {:.6}  (psi {:.6e}, sigma2 {:.6e})",
+        f.log_likelihood, f.psi, f.sigma2
+    )?;
     if r.local_optima.len() > 1 {
         writeln!(s, "  {} local maxima found", r.local_optima.len())?;
     }
@@ -94,11 +103,17 @@ fn run_fit(args: KrigeFitArgs, mut steps: Steps) -> Result<()> {
 /// The library's options from the command line.
 fn fit_options(args: &KrigeFitArgs) -> Result<FitOptions> {
     let theta = match &args.theta {
-        Some(t) => Theta::Fixed(numbers(t).with_context(|| format!("--theta '{t}': expected numbers separated by commas"))?),
+        Some(t) => Theta::Fixed(
+            numbers(t)
+                .with_context(|| format!("--theta '{t}': expected numbers separated by commas"))?,
+        ),
         None => {
-            let b = numbers(&args.theta_bounds).ok().filter(|b| b.len() == 2).with_context(|| {
-                format!("--theta-bounds '{}': expected LO,HI", args.theta_bounds)
-            })?;
+            let b = numbers(&args.theta_bounds)
+                .ok()
+                .filter(|b| b.len() == 2)
+                .with_context(|| {
+                    format!("--theta-bounds '{}': expected LO,HI", args.theta_bounds)
+                })?;
             Theta::Search(Bounds {
                 lower: b[0],
                 upper: b[1],
@@ -114,7 +129,9 @@ fn fit_options(args: &KrigeFitArgs) -> Result<FitOptions> {
             v.parse::<f64>()
                 .ok()
                 .filter(|x| x.is_finite() && *x >= 0.0)
-                .with_context(|| format!("--nugget '{v}': expected auto or a non-negative number"))?,
+                .with_context(|| {
+                    format!("--nugget '{v}': expected auto or a non-negative number")
+                })?,
         ),
     };
     let search = match args.search {
@@ -166,10 +183,17 @@ fn run_predict(args: KrigePredictArgs, mut steps: Steps) -> Result<()> {
             Ok(row)
         })
         .collect::<Result<Vec<_>>>()?;
-    let out = Table { names: header, rows };
+    let out = Table {
+        names: header,
+        rows,
+    };
     io::atomic::write(&args.out, out.to_csv().as_bytes())?;
     drop(steps);
-    output::print(&format!("wrote {} ({} points)\n", args.out.display(), predictions.len()))
+    output::print(&format!(
+        "wrote {} ({} points)\n",
+        args.out.display(),
+        predictions.len()
+    ))
 }
 
 /// The table's columns holding the model's inputs: by name, or all columns when their
@@ -177,7 +201,11 @@ fn run_predict(args: KrigePredictArgs, mut steps: Steps) -> Result<()> {
 fn input_columns(model: &Kriging, table: &Table, path: &Path) -> Result<Vec<usize>> {
     let names = &model.file().inputs;
     if !names.is_empty() {
-        if let Some(cols) = names.iter().map(|n| table.column(n)).collect::<Option<Vec<_>>>() {
+        if let Some(cols) = names
+            .iter()
+            .map(|n| table.column(n))
+            .collect::<Option<Vec<_>>>()
+        {
             return Ok(cols);
         }
     }
@@ -210,14 +238,23 @@ fn run_surface(args: KrigeSurfaceArgs, mut steps: Steps) -> Result<()> {
         correlation: args.correlation.parse()?,
         ..SurfaceOptions::default()
     };
-    let (result, seconds) = steps.run("fitting the region", || fit_region(&mesh, &vertices, &options));
+    let (result, seconds) = steps.run("fitting the region", || {
+        fit_region(&mesh, &vertices, &options)
+    });
     let fitted = result?;
     let text = serde_json::to_string_pretty(&fitted.model)? + "\n";
     io::atomic::write(&args.out, text.as_bytes())?;
     if let Some(path) = &args.mesh_out {
         let name = format!("writing {}", path.display());
         steps
-            .run(&name, || io::write(path, &fitted.mesh, &VertexAttributes::none(), io::Encoding::Binary))
+            .run(&name, || {
+                io::write(
+                    path,
+                    &fitted.mesh,
+                    &VertexAttributes::none(),
+                    io::Encoding::Binary,
+                )
+            })
             .0?;
     }
     drop(steps);
@@ -248,7 +285,11 @@ fn run_surface(args: KrigeSurfaceArgs, mut steps: Steps) -> Result<()> {
         "  {} support points, {} parameters (raw region: {} numbers), {} rounds, {seconds:.2} s",
         r.support_points, r.parameters, r.raw_numbers, r.rounds
     )?;
-    writeln!(s, "  height error: RMS {:.4}, max {:.4} (mesh units)", r.rms, r.max_error)?;
+    writeln!(
+        s,
+        "  height error: RMS {:.4}, max {:.4} (mesh units)",
+        r.rms, r.max_error
+    )?;
     writeln!(s, "wrote {}", args.out.display())?;
     if let Some(m) = &args.mesh_out {
         s.push_str(&super::wrote(m, &fitted.mesh));
@@ -258,15 +299,16 @@ fn run_surface(args: KrigeSurfaceArgs, mut steps: Steps) -> Result<()> {
 
 /// `vertices:FILE`, `ball:x,y,z,r` or `geodesic:P,r`.
 fn parse_region(mesh: &trimetric::TriMesh, spec: &str) -> Result<Region> {
-    let (kind, rest) = spec
-        .split_once(':')
-        .with_context(|| format!("--region '{spec}': expected vertices:FILE, ball:x,y,z,r or geodesic:P,r"))?;
+    let (kind, rest) = spec.split_once(':').with_context(|| {
+        format!("--region '{spec}': expected vertices:FILE, ball:x,y,z,r or geodesic:P,r")
+    })?;
     match kind {
         "vertices" => read_vertex_list(Path::new(rest)).map(Region::Vertices),
         "ball" => {
-            let v = numbers(rest).ok().filter(|v| v.len() == 4).with_context(|| {
-                format!("--region '{spec}': expected ball:x,y,z,r")
-            })?;
+            let v = numbers(rest)
+                .ok()
+                .filter(|v| v.len() == 4)
+                .with_context(|| format!("--region '{spec}': expected ball:x,y,z,r"))?;
             Ok(Region::Ball {
                 center: Vec3::new(v[0], v[1], v[2]),
                 radius: v[3],
@@ -289,7 +331,8 @@ fn parse_region(mesh: &trimetric::TriMesh, spec: &str) -> Result<Region> {
 
 /// Vertex indices, one per line or comma-separated (a header line of names is skipped).
 fn read_vertex_list(path: &Path) -> Result<Vec<u32>> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read", path.display()))?;
     let mut out = Vec::new();
     for (n, line) in text.lines().enumerate() {
         let line = line.trim();
@@ -300,7 +343,11 @@ fn read_vertex_list(path: &Path) -> Result<Vec<u32>> {
             match cell.strip_prefix('v').unwrap_or(cell).parse::<u32>() {
                 Ok(v) => out.push(v),
                 Err(_) if n == 0 && out.is_empty() => break,
-                Err(_) => bail!("{}: line {}: '{cell}' is not a vertex index", path.display(), n + 1),
+                Err(_) => bail!(
+                    "{}: line {}: '{cell}' is not a vertex index",
+                    path.display(),
+                    n + 1
+                ),
             }
         }
     }

@@ -17,9 +17,11 @@ pub fn shared_reference() -> Option<PathBuf> {
 
 /// `../shared/<name>` (or the directory in `$<var>`), with a note when it is absent.
 fn shared_dir(var: &str, name: &str) -> Option<PathBuf> {
-    let dir = std::env::var_os(var)
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared").join(name));
+    let dir = std::env::var_os(var).map(PathBuf::from).unwrap_or_else(|| {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../../../shared")
+            .join(name)
+    });
     if dir.is_dir() {
         Some(dir)
     } else {

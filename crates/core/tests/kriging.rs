@@ -8,8 +8,8 @@ use std::path::Path;
 
 use serde::Deserialize;
 use trimetric::kriging::{
-    fit, Bounds, Correlation, FitOptions, Kriging, MultistartOptions, Nugget, Regression,
-    Search, Theta,
+    fit, Bounds, Correlation, FitOptions, Kriging, MultistartOptions, Nugget, Regression, Search,
+    Theta,
 };
 use trimetric::Error;
 
@@ -128,7 +128,11 @@ fn check_file(path: &Path) -> f64 {
         &case.prediction_gradient_first5,
         cond,
     ));
-    assert!(ratio <= 1.0, "{}: error {ratio} × tolerance", path.display());
+    assert!(
+        ratio <= 1.0,
+        "{}: error {ratio} × tolerance",
+        path.display()
+    );
     ratio
 }
 
@@ -154,12 +158,62 @@ const EMBEDDED: &[Embedded] = &[
         regression: "poly1",
         correlation: "exp",
         theta: &[5.816],
-        sites: &[1.9544975374124713, -1.9638970157713351, -0.41033831053896064, 2.280441103863849, 0.09548095628819864, -1.7330969290603502, -0.900689502351105, -0.5220118132090321, 2.3378505810047283, -0.9640838051815956, 0.1267289136046137, 2.927407476511444],
-        responses: &[4.3092914854438265, 2.4619633792971634, 2.6179181761024535, 4.278634537261201, 3.0962476065510542, 2.3135043532626636, 2.2973688330385156, 2.528624612092336, 4.266512723200902, 2.2714188836694005, 3.127995991995089, 4.069522748157913],
-        points: &[1.5040923420666408, -0.9453672803264395, 0.04619080200348513, -0.8389065856529825, 2.003152148769999],
-        prediction: &[3.793022160195457, 2.2807136158601677, 3.0565010995661455, 2.366060675511144, 4.280825879913961],
-        mse: &[0.048446344767779585, 0.004046384825614745, 0.012779540226807232, 0.014930730412951582, 0.01219262903292027],
-        gradient: &[0.7386171242589353, 0.46007275343718324, 0.8038536469171191, 1.0005124983677525, -0.47959312513120556],
+        sites: &[
+            1.9544975374124713,
+            -1.9638970157713351,
+            -0.41033831053896064,
+            2.280441103863849,
+            0.09548095628819864,
+            -1.7330969290603502,
+            -0.900689502351105,
+            -0.5220118132090321,
+            2.3378505810047283,
+            -0.9640838051815956,
+            0.1267289136046137,
+            2.927407476511444,
+        ],
+        responses: &[
+            4.3092914854438265,
+            2.4619633792971634,
+            2.6179181761024535,
+            4.278634537261201,
+            3.0962476065510542,
+            2.3135043532626636,
+            2.2973688330385156,
+            2.528624612092336,
+            4.266512723200902,
+            2.2714188836694005,
+            3.127995991995089,
+            4.069522748157913,
+        ],
+        points: &[
+            1.5040923420666408,
+            -0.9453672803264395,
+            0.04619080200348513,
+            -0.8389065856529825,
+            2.003152148769999,
+        ],
+        prediction: &[
+            3.793022160195457,
+            2.2807136158601677,
+            3.0565010995661455,
+            2.366060675511144,
+            4.280825879913961,
+        ],
+        mse: &[
+            0.048446344767779585,
+            0.004046384825614745,
+            0.012779540226807232,
+            0.014930730412951582,
+            0.01219262903292027,
+        ],
+        gradient: &[
+            0.7386171242589353,
+            0.46007275343718324,
+            0.8038536469171191,
+            1.0005124983677525,
+            -0.47959312513120556,
+        ],
         log_likelihood: 2.203776743355995,
         cond_r: 22.544187755511143,
     },
@@ -168,12 +222,62 @@ const EMBEDDED: &[Embedded] = &[
         regression: "poly2",
         correlation: "spline",
         theta: &[5.368],
-        sites: &[1.9544975374124713, -1.9638970157713351, -0.41033831053896064, 2.280441103863849, 0.09548095628819864, -1.7330969290603502, -0.900689502351105, -0.5220118132090321, 2.3378505810047283, -0.9640838051815956, 0.1267289136046137, 2.927407476511444],
-        responses: &[4.3092914854438265, 2.4619633792971634, 2.6179181761024535, 4.278634537261201, 3.0962476065510542, 2.3135043532626636, 2.2973688330385156, 2.528624612092336, 4.266512723200902, 2.2714188836694005, 3.127995991995089, 4.069522748157913],
-        points: &[1.5040923420666408, -0.9453672803264395, 0.04619080200348513, -0.8389065856529825, 2.003152148769999],
-        prediction: &[3.6716577151334064, 2.261512421819386, 3.030222784429231, 2.4465315178023266, 4.236495834971596],
-        mse: &[0.06221109637631655, 0.0019389075836480007, 0.01873304301524565, 0.02855075018570168, 0.021972648950393112],
-        gradient: &[0.515689138395776, -0.13317912032602391, 1.1762558967640016, 2.485396616816012, -2.600066160668022],
+        sites: &[
+            1.9544975374124713,
+            -1.9638970157713351,
+            -0.41033831053896064,
+            2.280441103863849,
+            0.09548095628819864,
+            -1.7330969290603502,
+            -0.900689502351105,
+            -0.5220118132090321,
+            2.3378505810047283,
+            -0.9640838051815956,
+            0.1267289136046137,
+            2.927407476511444,
+        ],
+        responses: &[
+            4.3092914854438265,
+            2.4619633792971634,
+            2.6179181761024535,
+            4.278634537261201,
+            3.0962476065510542,
+            2.3135043532626636,
+            2.2973688330385156,
+            2.528624612092336,
+            4.266512723200902,
+            2.2714188836694005,
+            3.127995991995089,
+            4.069522748157913,
+        ],
+        points: &[
+            1.5040923420666408,
+            -0.9453672803264395,
+            0.04619080200348513,
+            -0.8389065856529825,
+            2.003152148769999,
+        ],
+        prediction: &[
+            3.6716577151334064,
+            2.261512421819386,
+            3.030222784429231,
+            2.4465315178023266,
+            4.236495834971596,
+        ],
+        mse: &[
+            0.06221109637631655,
+            0.0019389075836480007,
+            0.01873304301524565,
+            0.02855075018570168,
+            0.021972648950393112,
+        ],
+        gradient: &[
+            0.515689138395776,
+            -0.13317912032602391,
+            1.1762558967640016,
+            2.485396616816012,
+            -2.600066160668022,
+        ],
         log_likelihood: 0.6059488852065122,
         cond_r: 15.810113481046084,
     },
@@ -194,8 +298,19 @@ fn embedded_reference_values_are_reproduced() {
         .unwrap();
         let points: Vec<Vec<f64>> = case.points.iter().map(|&x| vec![x]).collect();
         let gradient: Vec<Vec<f64>> = case.gradient.iter().map(|&g| vec![g]).collect();
-        let ratio = worst(&model, &points, case.prediction, case.mse, &gradient, case.cond_r)
-            .max(error_ratio(model.file().log_likelihood, case.log_likelihood, case.cond_r));
+        let ratio = worst(
+            &model,
+            &points,
+            case.prediction,
+            case.mse,
+            &gradient,
+            case.cond_r,
+        )
+        .max(error_ratio(
+            model.file().log_likelihood,
+            case.log_likelihood,
+            case.cond_r,
+        ));
         assert!(ratio <= 1.0, "{}: error {ratio} × tolerance", case.name);
     }
 }
@@ -203,7 +318,8 @@ fn embedded_reference_values_are_reproduced() {
 /// A smooth test function of two inputs on [0, 1]² (Branin, rescaled inputs).
 fn branin(x: f64, y: f64) -> f64 {
     let (a, b) = (15.0 * x - 5.0, 15.0 * y);
-    let t = b - 5.1 / (4.0 * std::f64::consts::PI.powi(2)) * a * a + 5.0 / std::f64::consts::PI * a - 6.0;
+    let t = b - 5.1 / (4.0 * std::f64::consts::PI.powi(2)) * a * a + 5.0 / std::f64::consts::PI * a
+        - 6.0;
     t * t + 10.0 * (1.0 - 1.0 / (8.0 * std::f64::consts::PI)) * a.cos() + 10.0
 }
 
@@ -218,7 +334,9 @@ fn branin_data(n: usize) -> (Vec<f64>, Vec<f64>) {
         }
         r
     };
-    let sites: Vec<f64> = (1..=n).flat_map(|i| [radical(i, 2), radical(i, 3)]).collect();
+    let sites: Vec<f64> = (1..=n)
+        .flat_map(|i| [radical(i, 2), radical(i, 3)])
+        .collect();
     let values = sites.chunks(2).map(|p| branin(p[0], p[1])).collect();
     (sites, values)
 }
@@ -247,12 +365,21 @@ fn theta_for(c: Correlation) -> Vec<f64> {
 fn predictions_interpolate_the_data() {
     let (sites, values) = branin_data(25);
     for c in Correlation::ALL {
-        let model = fit(&sites, 2, &values, &fixed(Regression::Poly1, c, &theta_for(c)))
-            .unwrap()
-            .model;
+        let model = fit(
+            &sites,
+            2,
+            &values,
+            &fixed(Regression::Poly1, c, &theta_for(c)),
+        )
+        .unwrap()
+        .model;
         let p = model.predict_many(&sites).unwrap();
         for (pi, v) in p.iter().zip(&values) {
-            assert!((pi.value - v).abs() < 1e-6 * v.abs().max(1.0), "{c:?}: {} vs {v}", pi.value);
+            assert!(
+                (pi.value - v).abs() < 1e-6 * v.abs().max(1.0),
+                "{c:?}: {} vs {v}",
+                pi.value
+            );
             assert!(pi.mse < 1e-6, "{c:?}: mse {} at a site", pi.mse);
         }
     }
@@ -263,7 +390,9 @@ fn gradients_match_finite_differences() {
     let (sites, values) = branin_data(25);
     for c in Correlation::ALL {
         for r in [Regression::Poly0, Regression::Poly2] {
-            let model = fit(&sites, 2, &values, &fixed(r, c, &theta_for(c))).unwrap().model;
+            let model = fit(&sites, 2, &values, &fixed(r, c, &theta_for(c)))
+                .unwrap()
+                .model;
             for x in [[0.31, 0.47], [0.77, 0.13], [0.52, 0.91]] {
                 let g = model.predict_with_gradient(&x).unwrap();
                 for j in 0..2 {
@@ -280,8 +409,16 @@ fn gradients_match_finite_differences() {
                     let dm = (pa.mse - pb.mse) / (2.0 * h);
                     let scale_v = g.gradient[j].abs().max(1.0);
                     let scale_m = g.mse_gradient[j].abs().max(1e-3);
-                    assert!((dv - g.gradient[j]).abs() < 1e-5 * scale_v, "{c:?} {r:?}: ∂y {dv} vs {}", g.gradient[j]);
-                    assert!((dm - g.mse_gradient[j]).abs() < 1e-4 * scale_m, "{c:?} {r:?}: ∂mse {dm} vs {}", g.mse_gradient[j]);
+                    assert!(
+                        (dv - g.gradient[j]).abs() < 1e-5 * scale_v,
+                        "{c:?} {r:?}: ∂y {dv} vs {}",
+                        g.gradient[j]
+                    );
+                    assert!(
+                        (dm - g.mse_gradient[j]).abs() < 1e-4 * scale_m,
+                        "{c:?} {r:?}: ∂mse {dm} vs {}",
+                        g.mse_gradient[j]
+                    );
                 }
             }
         }
@@ -293,7 +430,16 @@ fn lin_gradient_is_zero_outside_the_support() {
     // θ = 5 in normalised units: sites farther than 0.2 apart do not interact.
     let sites = [0.0, 1.0, 2.0, 3.0, 4.0];
     let values = [1.0, 3.0, 2.0, 5.0, 4.0];
-    let model = Kriging::at_theta(&sites, 1, &values, Regression::None, Correlation::Lin, &[5.0], None).unwrap();
+    let model = Kriging::at_theta(
+        &sites,
+        1,
+        &values,
+        Regression::None,
+        Correlation::Lin,
+        &[5.0],
+        None,
+    )
+    .unwrap();
     // 2.5 is more than 1/θ (in normalised units) from every site: the predictor is flat.
     let g = model.predict_with_gradient(&[2.5]).unwrap();
     assert_eq!(g.gradient, vec![0.0]);
@@ -307,18 +453,39 @@ fn likelihood_gradient_matches_finite_differences() {
         let theta = theta_for(c);
         let nugget = 1e-6;
         let ll = |theta: &[f64], nugget: f64| {
-            Kriging::at_theta(&sites, 2, &values, Regression::Poly1, c, theta, Some(nugget))
-                .unwrap()
-                .file()
-                .log_likelihood
+            Kriging::at_theta(
+                &sites,
+                2,
+                &values,
+                Regression::Poly1,
+                c,
+                theta,
+                Some(nugget),
+            )
+            .unwrap()
+            .file()
+            .log_likelihood
         };
-        let model = Kriging::at_theta(&sites, 2, &values, Regression::Poly1, c, &theta, Some(nugget)).unwrap();
+        let model = Kriging::at_theta(
+            &sites,
+            2,
+            &values,
+            Regression::Poly1,
+            c,
+            &theta,
+            Some(nugget),
+        )
+        .unwrap();
         let g = model.log_likelihood_gradient();
         assert_eq!(g.len(), theta.len() + 1);
         for k in 0..=theta.len() {
             let (mut a, mut b) = (theta.clone(), theta.clone());
             let (mut na, mut nb) = (nugget, nugget);
-            let h = if k < theta.len() { 1e-6 * theta[k] } else { 1e-3 * nugget };
+            let h = if k < theta.len() {
+                1e-6 * theta[k]
+            } else {
+                1e-3 * nugget
+            };
             if k < theta.len() {
                 a[k] += h;
                 b[k] -= h;
@@ -370,8 +537,15 @@ fn multistart_reaches_at_least_the_boxmin_likelihood() {
             "n = {n}: boxmin {lb:.3} ({} fits), multistart {lm:.3} ({} fits)",
             boxmin.report.evaluations, ms.report.evaluations
         );
-        assert!(lm >= lb - 1e-6 * lb.abs(), "n = {n}: multistart {lm} < boxmin {lb}");
-        assert!(ms.report.local_optima.first().is_some_and(|o| (o.log_likelihood - lm).abs() < 1e-6 * lm.abs()));
+        assert!(
+            lm >= lb - 1e-6 * lb.abs(),
+            "n = {n}: multistart {lm} < boxmin {lb}"
+        );
+        assert!(ms
+            .report
+            .local_optima
+            .first()
+            .is_some_and(|o| (o.log_likelihood - lm).abs() < 1e-6 * lm.abs()));
     }
 }
 
@@ -390,7 +564,11 @@ fn two_stage_search_on_a_subset_refines_on_all_sites() {
     let theta = &fitted.model.file().theta;
     for (k, t) in theta.iter().enumerate() {
         let on_bound = (t / 1e-3 - 1.0).abs() < 1e-9 || (t / 1e2 - 1.0).abs() < 1e-9;
-        assert!(on_bound || (g[k] * t).abs() < 1e-2 * fitted.model.len() as f64, "θ {t}: ∂ll/∂ln θ = {}", g[k] * t);
+        assert!(
+            on_bound || (g[k] * t).abs() < 1e-2 * fitted.model.len() as f64,
+            "θ {t}: ∂ll/∂ln θ = {}",
+            g[k] * t
+        );
     }
 }
 
@@ -411,7 +589,14 @@ fn estimated_nugget_fits_noisy_data() {
 fn json_round_trip_keeps_the_model() {
     let (sites, values) = branin_data(30);
     for c in [Correlation::Expg, Correlation::Spline] {
-        let model = fit(&sites, 2, &values, &fixed(Regression::Poly2, c, &theta_for(c))).unwrap().model;
+        let model = fit(
+            &sites,
+            2,
+            &values,
+            &fixed(Regression::Poly2, c, &theta_for(c)),
+        )
+        .unwrap()
+        .model;
         let text = model.to_json();
         let back = Kriging::from_json(&text).unwrap();
         assert_eq!(back.file(), model.file());
@@ -430,23 +615,45 @@ fn json_round_trip_keeps_the_model() {
 fn bad_input_gives_clear_errors() {
     let message = |r: Result<trimetric::kriging::Fitted, Error>| r.unwrap_err().to_string();
     let opts = fixed(Regression::Poly0, Correlation::Gauss, &[1.0]);
-    let dup = message(fit(&[0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 2.0, 0.5], 2, &[1.0, 2.0, 1.0, 3.0], &opts));
+    let dup = message(fit(
+        &[0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 2.0, 0.5],
+        2,
+        &[1.0, 2.0, 1.0, 3.0],
+        &opts,
+    ));
     assert!(dup.contains("sites 0 and 2 are identical"), "{dup}");
     let nan = message(fit(&[0.0, 1.0, 2.0], 1, &[1.0, f64::NAN, 2.0], &opts));
     assert!(nan.contains("response 1 is not finite"), "{nan}");
-    let few = message(fit(&[0.0, 1.0, 2.0, 3.0, 4.0, 5.0], 2, &[1.0, 2.0, 3.0], &fixed(Regression::Poly2, Correlation::Gauss, &[1.0])));
+    let few = message(fit(
+        &[0.0, 1.0, 2.0, 3.0, 4.0, 5.0],
+        2,
+        &[1.0, 2.0, 3.0],
+        &fixed(Regression::Poly2, Correlation::Gauss, &[1.0]),
+    ));
     assert!(few.contains("too few"), "{few}");
     // No nugget and a tiny θ: R is singular to working precision.
     let mut bare = fixed(Regression::Poly0, Correlation::Gauss, &[1e-4]);
     bare.nugget = Nugget::Fixed(0.0);
     let sites: Vec<f64> = (0..8).map(f64::from).collect();
-    let near = message(fit(&sites, 1, &[1.0, 1.0, 2.0, 0.0, 3.0, 1.0, 2.0, 2.0], &bare));
-    assert!(near.contains("singular") && near.contains("condition number"), "{near}");
-    let theta = message(fit(&[0.0, 1.0, 2.0], 1, &[1.0, 0.0, 2.0], &fixed(Regression::Poly0, Correlation::Gauss, &[-1.0])));
+    let near = message(fit(
+        &sites,
+        1,
+        &[1.0, 1.0, 2.0, 0.0, 3.0, 1.0, 2.0, 2.0],
+        &bare,
+    ));
+    assert!(
+        near.contains("singular") && near.contains("condition number"),
+        "{near}"
+    );
+    let theta = message(fit(
+        &[0.0, 1.0, 2.0],
+        1,
+        &[1.0, 0.0, 2.0],
+        &fixed(Regression::Poly0, Correlation::Gauss, &[-1.0]),
+    ));
     assert!(theta.contains("positive"), "{theta}");
     // Duplicates are fine with a nugget (noisy repeated measurements).
     let mut noisy = fixed(Regression::Poly0, Correlation::Gauss, &[1.0]);
     noisy.nugget = Nugget::Fixed(1e-3);
     assert!(fit(&[0.0, 0.0, 1.0, 2.0], 1, &[1.0, 1.1, 2.0, 0.0], &noisy).is_ok());
 }
-

@@ -198,7 +198,10 @@ impl Correlation {
                     d_power: -theta * ap * a.ln() * value,
                 }
             }
-            Correlation::Lin | Correlation::Spherical | Correlation::Cubic | Correlation::Spline => {
+            Correlation::Lin
+            | Correlation::Spherical
+            | Correlation::Cubic
+            | Correlation::Spline => {
                 let (value, slope) = self.compact(theta * a);
                 Factor {
                     value,

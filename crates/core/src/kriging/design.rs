@@ -49,7 +49,12 @@ pub(crate) struct Design {
 
 impl Design {
     /// Checks and normalises the data (`sites` row-major, `dims` per row).
-    pub fn new(sites: &[f64], dims: usize, responses: &[f64], regression: Regression) -> Result<Self> {
+    pub fn new(
+        sites: &[f64],
+        dims: usize,
+        responses: &[f64],
+        regression: Regression,
+    ) -> Result<Self> {
         let m = responses.len();
         if dims == 0 || sites.len() != m * dims {
             return Err(Error::InvalidInput(format!(

@@ -4,7 +4,9 @@
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt;
-use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
+use faer::linalg::triangular_solve::{
+    solve_lower_triangular_in_place, solve_upper_triangular_in_place,
+};
 use faer::{Mat, MatMut, MatRef, Par, Side};
 use rayon::prelude::*;
 
@@ -56,10 +58,16 @@ impl Factors {
 
     /// A cheap estimate of the 2-norm condition number of R: (max C_ii / min C_ii)².
     pub fn condition_estimate(&self) -> f64 {
-        let d = self.c().diagonal().column_vector().iter().copied().collect::<Vec<f64>>();
-        let (lo, hi) = d
+        let d = self
+            .c()
+            .diagonal()
+            .column_vector()
             .iter()
-            .fold((f64::INFINITY, 0.0f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+            .copied()
+            .collect::<Vec<f64>>();
+        let (lo, hi) = d.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
         (hi / lo).powi(2)
     }
 }
@@ -143,7 +151,12 @@ pub(crate) fn factorise(
     let mut c = correlation_matrix(design, correlation, theta, nugget);
     cholesky(MatMut::from_column_major_slice_mut(&mut c, m, m), par)?;
     let cm = MatRef::from_column_major_slice(&c, m, m);
-    let log_det = 2.0 * cm.diagonal().column_vector().iter().map(|v| v.ln()).sum::<f64>();
+    let log_det = 2.0
+        * cm.diagonal()
+            .column_vector()
+            .iter()
+            .map(|v| v.ln())
+            .sum::<f64>();
     // F̃ = C⁻¹F and Ỹ = C⁻¹Y in one triangular solve.
     let mut rhs = Mat::from_fn(m, p + 1, |i, k| {
         if k < p {
@@ -208,7 +221,12 @@ fn cholesky(a: MatMut<'_, f64>, par: Par) -> Result<(), Failure> {
 
 /// min |G_ii| / max |G_ii|: DACE's rcond test on the triangular factor, cheaply.
 fn reciprocal_condition(g: MatRef<'_, f64>) -> f64 {
-    let d: Vec<f64> = g.diagonal().column_vector().iter().map(|v| v.abs()).collect();
+    let d: Vec<f64> = g
+        .diagonal()
+        .column_vector()
+        .iter()
+        .map(|v| v.abs())
+        .collect();
     let hi = d.iter().copied().fold(0.0, f64::max);
     let lo = d.iter().copied().fold(f64::INFINITY, f64::min);
     if hi > 0.0 {
@@ -237,25 +255,28 @@ pub(crate) fn log_psi_gradient(
     let nugget = (0..m).map(|i| weight(i, i)).sum::<f64>() / m as f64;
     let k = theta.len();
     let column = |j: usize| {
-            let mut acc = vec![0.0; k];
-            let mut d = vec![0.0; design.dims];
-            let mut grad = vec![0.0; k];
-            let xj = design.site(j);
-            for i in j + 1..m {
-                for (t, dt) in d.iter_mut().enumerate() {
-                    *dt = design.site(i)[t] - xj[t];
-                }
-                correlation.value_and_gradients(theta, &d, &mut [], &mut grad);
-                let w = weight(i, j);
-                for (a, g) in acc.iter_mut().zip(&grad) {
-                    *a += w * g;
-                }
+        let mut acc = vec![0.0; k];
+        let mut d = vec![0.0; design.dims];
+        let mut grad = vec![0.0; k];
+        let xj = design.site(j);
+        for i in j + 1..m {
+            for (t, dt) in d.iter_mut().enumerate() {
+                *dt = design.site(i)[t] - xj[t];
             }
-            acc
+            correlation.value_and_gradients(theta, &d, &mut [], &mut grad);
+            let w = weight(i, j);
+            for (a, g) in acc.iter_mut().zip(&grad) {
+                *a += w * g;
+            }
+        }
+        acc
     };
     let add = |a: Vec<f64>, b: Vec<f64>| a.iter().zip(&b).map(|(x, y)| x + y).collect();
     let sum = if m >= PARALLEL_SITES {
-        (0..m).into_par_iter().map(column).reduce(|| vec![0.0; k], add)
+        (0..m)
+            .into_par_iter()
+            .map(column)
+            .reduce(|| vec![0.0; k], add)
     } else {
         (0..m).map(column).fold(vec![0.0; k], add)
     };

@@ -40,12 +40,14 @@ mod table;
 
 use std::time::Instant;
 
-
 use serde::Serialize;
 
 pub use correlation::Correlation;
 pub use design::Scaling;
-pub use model::{dace_nugget, log_likelihood, Kriging, ModelFile, Prediction, PredictionGradient, FORMAT, VERSION};
+pub use model::{
+    dace_nugget, log_likelihood, Kriging, ModelFile, Prediction, PredictionGradient, FORMAT,
+    VERSION,
+};
 pub use regression::Regression;
 pub use search::MultistartOptions;
 pub use table::Table;
@@ -168,9 +170,9 @@ pub struct FitReport {
     pub search: &'static str,
     /// Fits (Cholesky factorisations) on all sites.
     pub evaluations: usize,
-    /// Fits on the subset of sites used by the multistart's first stage (0 without one).
+    /// Fits on the subsets of sites used by the multistart's first stages (0 without).
     pub subset_evaluations: usize,
-    /// The size of that subset (0 without one).
+    /// The size of the first subset (0 without one).
     pub subset_size: usize,
     /// The distinct local optima, best first (empty for a fixed θ or `boxmin`).
     pub local_optima: Vec<LocalOptimum>,
@@ -202,11 +204,10 @@ pub fn fit(sites: &[f64], dims: usize, responses: &[f64], options: &FitOptions) 
             let nugget = match options.nugget {
                 Nugget::Dace => dace_nugget(m),
                 Nugget::Fixed(v) => v,
-                Nugget::Estimate => {
-                    return Err(Error::InvalidInput(
-                        "kriging: estimating the nugget needs a θ search (give bounds, not a fixed θ)".into(),
-                    ))
-                }
+                Nugget::Estimate => return Err(Error::InvalidInput(
+                    "kriging: estimating the nugget needs a θ search (give bounds, not a fixed θ)"
+                        .into(),
+                )),
             };
             let model = Kriging::from_design(design, correlation, theta, nugget)?;
             return Ok(Fitted {
@@ -220,7 +221,10 @@ pub fn fit(sites: &[f64], dims: usize, responses: &[f64], options: &FitOptions) 
     let (best, report) = match options.search {
         Search::Boxmin => {
             let obj = Objective::new(&design, layout.clone(), factor::parallelism(m));
-            let t0 = bounds.start.clone().unwrap_or_else(|| vec![f64::NAN; lo.len()]);
+            let t0 = bounds
+                .start
+                .clone()
+                .unwrap_or_else(|| vec![f64::NAN; lo.len()]);
             if t0.len() != lo.len() {
                 return Err(Error::InvalidInput(format!(
                     "kriging: the starting θ has {} entries, the search has {}",
@@ -229,7 +233,10 @@ pub fn fit(sites: &[f64], dims: usize, responses: &[f64], options: &FitOptions) 
                 )));
             }
             let best = search::boxmin(&obj, &t0, &lo, &up);
-            (best, report("boxmin", obj.count(), 0, 0, Vec::new(), started))
+            (
+                best,
+                report("boxmin", obj.count(), 0, 0, Vec::new(), started),
+            )
         }
         Search::Multistart(ms) => multistart(&design, &layout, &lo, &up, &ms, started),
     };
@@ -237,7 +244,9 @@ pub fn fit(sites: &[f64], dims: usize, responses: &[f64], options: &FitOptions) 
         let (theta, nugget) = layout.split(&best.t);
         // Reports the singular R (with its condition number) at the last θ tried.
         Kriging::from_design(design, correlation, &theta, nugget)?;
-        return Err(Error::InvalidInput("kriging: no θ in the bounds gives a usable fit".into()));
+        return Err(Error::InvalidInput(
+            "kriging: no θ in the bounds gives a usable fit".into(),
+        ));
     }
     let (theta, nugget) = layout.split(&best.t);
     let model = Kriging::from_design(design, correlation, &theta, nugget)?;
@@ -246,7 +255,9 @@ pub fn fit(sites: &[f64], dims: usize, responses: &[f64], options: &FitOptions) 
     Ok(Fitted { model, report })
 }
 
-/// The multistart search, in two stages above `options.subset` sites.
+/// The multistart search. Above `options.subset` sites it runs on a well-spread subset
+/// first, then refines the best optima on nested subsets four times larger each (the
+/// maximum-likelihood θ moves with the number of sites), ending on all sites.
 fn multistart(
     design: &Design,
     layout: &Layout,
@@ -258,33 +269,55 @@ fn multistart(
     let m = design.len();
     let full = Objective::new(design, layout.clone(), factor::parallelism(m));
     let (optima, subset_evaluations, subset_size) = if m > options.subset {
-        let sub = design.subset(&design.farthest_points(options.subset));
-        let obj = Objective::new(&sub, layout.clone(), factor::parallelism(sub.len()));
-        let first = search::multistart(&obj, lo, up, options);
-        let starts: Vec<Vec<f64>> = first.iter().take(options.refine.max(1)).map(|o| o.t.clone()).collect();
-        let refined = search::refine(&full, &starts, lo, up, options.max_iterations);
-        (optima_or(first, refined, m, layout), obj.count(), sub.len())
+        let order = design.farthest_points(m);
+        let level = |k: usize| design.subset(&order[..k]);
+        let first_design = level(options.subset);
+        let obj = Objective::new(
+            &first_design,
+            layout.clone(),
+            factor::parallelism(options.subset),
+        );
+        let mut current = search::multistart(&obj, lo, up, options);
+        let mut lower_evaluations = obj.count();
+        let mut k = options.subset;
+        while k < m && !current.is_empty() {
+            k = (4 * k).min(m);
+            let starts: Vec<Optimum> = current
+                .iter()
+                .take(options.refine.max(1))
+                .cloned()
+                .collect();
+            if k == m {
+                current = search::refine(&full, &starts, lo, up, options.refine_iterations);
+            } else {
+                let d = level(k);
+                let obj = Objective::new(&d, layout.clone(), factor::parallelism(k));
+                current = search::refine(&obj, &starts, lo, up, options.refine_iterations);
+                lower_evaluations += obj.count();
+            }
+        }
+        (
+            local(&current, m, layout),
+            lower_evaluations,
+            options.subset,
+        )
     } else {
         let optima = search::multistart(&full, lo, up, options);
         (local(&optima, m, layout), 0, 0)
     };
     let best = optima.0;
-    let r = report("multistart", full.count(), subset_evaluations, subset_size, optima.1, started);
+    let r = report(
+        "multistart",
+        full.count(),
+        subset_evaluations,
+        subset_size,
+        optima.1,
+        started,
+    );
     (best, r)
 }
 
-/// The best refined optimum and the reportable list (refined ones, on all sites).
-fn optima_or(first: Vec<Optimum>, refined: Vec<Optimum>, m: usize, layout: &Layout) -> (Optimum, Vec<LocalOptimum>) {
-    if refined.is_empty() {
-        let worst = first.into_iter().next().unwrap_or(Optimum {
-            t: Vec::new(),
-            log_psi: f64::INFINITY,
-        });
-        return (worst, Vec::new());
-    }
-    local(&refined, m, layout)
-}
-
+/// The best optimum (+∞ when there is none) and the reportable list.
 fn local(optima: &[Optimum], m: usize, layout: &Layout) -> (Optimum, Vec<LocalOptimum>) {
     let list = optima
         .iter()
@@ -300,6 +333,7 @@ fn local(optima: &[Optimum], m: usize, layout: &Layout) -> (Optimum, Vec<LocalOp
     let best = optima.first().cloned().unwrap_or(Optimum {
         t: Vec::new(),
         log_psi: f64::INFINITY,
+        inverse_hessian: Vec::new(),
     });
     (best, list)
 }
@@ -323,7 +357,12 @@ fn report(
 }
 
 /// The search parameters (θ scales, power, nugget) and their box.
-fn search_box(design: &Design, correlation: Correlation, b: &Bounds, nugget: Nugget) -> Result<(Layout, Vec<f64>, Vec<f64>)> {
+fn search_box(
+    design: &Design,
+    correlation: Correlation,
+    b: &Bounds,
+    nugget: Nugget,
+) -> Result<(Layout, Vec<f64>, Vec<f64>)> {
     let ok = b.lower > 0.0 && b.lower <= b.upper && b.upper.is_finite();
     let power_ok = b.power[0] > 0.0 && b.power[0] <= b.power[1] && b.power[1] <= 2.0;
     if !ok || (correlation.has_power() && !power_ok) {

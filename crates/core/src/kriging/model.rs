@@ -3,7 +3,9 @@
 
 use std::path::Path;
 
-use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
+use faer::linalg::triangular_solve::{
+    solve_lower_triangular_in_place, solve_upper_triangular_in_place,
+};
 use faer::{Mat, Par};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -286,7 +288,11 @@ impl Kriging {
         let mut jr = vec![0.0; m * n];
         let mut scratch = vec![0.0; self.theta.len()];
         for i in 0..m {
-            let d: Vec<f64> = xn.iter().zip(self.design.site(i)).map(|(a, b)| a - b).collect();
+            let d: Vec<f64> = xn
+                .iter()
+                .zip(self.design.site(i))
+                .map(|(a, b)| a - b)
+                .collect();
             r[i] = self.file.correlation.value_and_gradients(
                 &self.theta,
                 &d,
@@ -385,7 +391,7 @@ impl Kriging {
     /// Checks and normalises row-major points.
     fn normalise_points(&self, points: &[f64]) -> Result<Vec<f64>> {
         let n = self.dims();
-        if points.is_empty() || points.len() % n != 0 {
+        if points.is_empty() || !points.len().is_multiple_of(n) {
             return Err(Error::InvalidInput(format!(
                 "kriging: {} coordinates are not whole points of {n} dimensions",
                 points.len()
@@ -475,13 +481,21 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// θ expanded to one entry per dimension (plus the power), after checking it.
-pub(crate) fn check_theta(correlation: Correlation, theta: &[f64], dims: usize) -> Result<Vec<f64>> {
+pub(crate) fn check_theta(
+    correlation: Correlation,
+    theta: &[f64],
+    dims: usize,
+) -> Result<Vec<f64>> {
     let full = correlation.expand_theta(theta, dims).ok_or_else(|| {
         Error::InvalidInput(format!(
             "kriging: θ has {} entries; {} in {dims} dimensions needs 1 or {dims}{}",
             theta.len(),
             correlation.name(),
-            if correlation.has_power() { " scales plus the power" } else { "" }
+            if correlation.has_power() {
+                " scales plus the power"
+            } else {
+                ""
+            }
         ))
     })?;
     let power_ok = !correlation.has_power() || full[dims] <= 2.0;
@@ -494,7 +508,13 @@ pub(crate) fn check_theta(correlation: Correlation, theta: &[f64], dims: usize) 
 }
 
 /// The error for a failed fit, with the conditioning of R.
-fn failure_error(design: &Design, correlation: Correlation, theta: &[f64], nugget: f64, failure: Failure) -> Error {
+fn failure_error(
+    design: &Design,
+    correlation: Correlation,
+    theta: &[f64],
+    nugget: f64,
+    failure: Failure,
+) -> Error {
     match failure {
         Failure::Singular => Error::InvalidInput(format!(
             "kriging: the correlation matrix is numerically singular at θ = {theta:?} (2-norm condition number {:.3e} with nugget {nugget:.3e}): sites too close for this θ; raise θ, or add a nugget",

@@ -33,6 +33,9 @@ impl Layout {
     }
 }
 
+/// A fit remembered by the objective: t, the expanded θ and the factors.
+type Cached = (Vec<f64>, Vec<f64>, Factors);
+
 /// ln ψ and its gradient as functions of t, counting evaluations.
 pub(crate) struct Objective<'a> {
     pub design: &'a Design,
@@ -41,7 +44,7 @@ pub(crate) struct Objective<'a> {
     par: Par,
     /// The last successful fit, reused when the gradient is asked for at the same t (the
     /// line search accepts a point by its value, then needs the gradient there).
-    last: Mutex<Option<(Vec<f64>, Vec<f64>, Factors)>>,
+    last: Mutex<Option<Cached>>,
 }
 
 impl<'a> Objective<'a> {
@@ -64,8 +67,18 @@ impl<'a> Objective<'a> {
         }
         self.evaluations.fetch_add(1, Ordering::Relaxed);
         let (theta, nugget) = self.layout.split(t);
-        let full = self.layout.correlation.expand_theta(&theta, self.design.dims)?;
-        let f = factor::factorise(self.design, self.layout.correlation, &full, nugget, self.par).ok()?;
+        let full = self
+            .layout
+            .correlation
+            .expand_theta(&theta, self.design.dims)?;
+        let f = factor::factorise(
+            self.design,
+            self.layout.correlation,
+            &full,
+            nugget,
+            self.par,
+        )
+        .ok()?;
         f.log_psi().is_finite().then_some((full, f))
     }
 
@@ -117,6 +130,8 @@ pub(crate) fn collapse_gradient(g_full: &[f64], scales: usize, dims: usize) -> V
 pub(crate) struct Optimum {
     pub t: Vec<f64>,
     pub log_psi: f64,
+    /// The quasi-Newton inverse Hessian (in ln t) there; empty when not known.
+    pub inverse_hessian: Vec<Vec<f64>>,
 }
 
 /// DACE's `boxmin` (Hooke–Jeeves-like pattern search on a log-scaled grid), step for step as
@@ -137,6 +152,7 @@ pub(crate) fn boxmin(obj: &Objective, t0: &[f64], lo: &[f64], up: &[f64]) -> Opt
     Optimum {
         t: state.t,
         log_psi: state.f,
+        inverse_hessian: Vec::new(),
     }
 }
 
@@ -154,14 +170,18 @@ impl Boxmin {
     fn start(obj: &Objective, t0: &[f64], lo: &[f64], up: &[f64]) -> Boxmin {
         let p = t0.len();
         let mut t = t0.to_vec();
-        let mut delta: Vec<f64> = (1..=p).map(|i| 2f64.powf(i as f64 / (p as f64 + 2.0))).collect();
+        let mut delta: Vec<f64> = (1..=p)
+            .map(|i| 2f64.powf(i as f64 / (p as f64 + 2.0)))
+            .collect();
         for j in 0..p {
             if up[j] == lo[j] {
                 delta[j] = 1.0;
                 t[j] = up[j];
             }
         }
-        let outside: Vec<usize> = (0..p).filter(|&j| !(t[j] >= lo[j] && t[j] <= up[j])).collect();
+        let outside: Vec<usize> = (0..p)
+            .filter(|&j| !(t[j] >= lo[j] && t[j] <= up[j]))
+            .collect();
         for &j in &outside {
             t[j] = (lo[j] * up[j].powi(7)).powf(0.125);
         }
@@ -190,7 +210,15 @@ impl Boxmin {
         for &j in ng {
             let mut fk = fh;
             let mut tk = th.clone();
-            let dd = |i: usize| -> f64 { if i == j { 1.0 / d0 } else if ng.contains(&i) { 1.0 / d1 } else { 1.0 } };
+            let dd = |i: usize| -> f64 {
+                if i == j {
+                    1.0 / d0
+                } else if ng.contains(&i) {
+                    1.0 / d1
+                } else {
+                    1.0
+                }
+            };
             let alpha = ng
                 .iter()
                 .map(|&i| (self.lo[i] / th[i]).ln() / dd(i).ln())
@@ -250,7 +278,8 @@ impl Boxmin {
     fn pattern_move(&mut self, obj: &Objective, th: &[f64]) {
         let p = self.t.len();
         let mut v: Vec<f64> = self.t.iter().zip(th).map(|(a, b)| a / b).collect();
-        let rotate = |d: &[f64], e: f64| -> Vec<f64> { (0..p).map(|i| d[(i + 1) % p].powf(e)).collect() };
+        let rotate =
+            |d: &[f64], e: f64| -> Vec<f64> { (0..p).map(|i| d[(i + 1) % p].powf(e)).collect() };
         if v.iter().all(|&x| x == 1.0) {
             self.delta = rotate(&self.delta, 0.2);
             return;
@@ -284,19 +313,24 @@ pub struct MultistartOptions {
     /// Quasi-Newton iterations per start.
     pub max_iterations: usize,
     /// Above this many sites, the starts run on this many well-spread sites (farthest-point
-    /// sampling) and only the best optima are refined on all sites.
+    /// sampling) and only the best optima are refined, on nested subsets four times larger
+    /// each, then on all sites.
     pub subset: usize,
     /// Optima refined on all sites when a subset is used.
     pub refine: usize,
+    /// Quasi-Newton iterations of each refinement (it starts from the previous stage's
+    /// curvature estimate, so few are needed).
+    pub refine_iterations: usize,
 }
 
 impl Default for MultistartOptions {
     fn default() -> Self {
         MultistartOptions {
-            starts: 12,
+            starts: 10,
             max_iterations: 40,
-            subset: 400,
-            refine: 2,
+            subset: 250,
+            refine: 1,
+            refine_iterations: 10,
         }
     }
 }
@@ -318,22 +352,38 @@ pub(crate) fn multistart(
                 lo_u[j] + h * (up_u[j] - lo_u[j])
             })
             .collect();
-        if let Some(o) = local_search(obj, &u0, &lo_u, &up_u, options.max_iterations, &optima) {
+        if let Some(o) = local_search(
+            obj,
+            &u0,
+            None,
+            &lo_u,
+            &up_u,
+            options.max_iterations,
+            &optima,
+        ) {
             optima.push(o);
         }
     }
     distinct(optima)
 }
 
-/// Runs the local search from each given t, returning the optima, best first.
-pub(crate) fn refine(obj: &Objective, starts: &[Vec<f64>], lo: &[f64], up: &[f64], iterations: usize) -> Vec<Optimum> {
+/// Runs the local search from each given optimum (found on other data, with its curvature),
+/// returning the optima, best first.
+pub(crate) fn refine(
+    obj: &Objective,
+    starts: &[Optimum],
+    lo: &[f64],
+    up: &[f64],
+    iterations: usize,
+) -> Vec<Optimum> {
     let lo_u: Vec<f64> = lo.iter().map(|v| v.ln()).collect();
     let up_u: Vec<f64> = up.iter().map(|v| v.ln()).collect();
     let optima = starts
         .iter()
-        .filter_map(|t| {
-            let u: Vec<f64> = t.iter().map(|v| v.ln()).collect();
-            local_search(obj, &u, &lo_u, &up_u, iterations, &[])
+        .filter_map(|o| {
+            let u: Vec<f64> = o.t.iter().map(|v| v.ln()).collect();
+            let h = Some(&o.inverse_hessian).filter(|h| h.len() == u.len());
+            local_search(obj, &u, h, &lo_u, &up_u, iterations, &[])
         })
         .collect();
     distinct(optima)
@@ -375,15 +425,16 @@ const MAX_STEP: f64 = 2.0;
 
 /// Stop when an iteration gains less than this in the log-likelihood −(m/2) ln ψ: near the
 /// maximum the likelihood of an ill-conditioned R is only this smooth.
-const LIKELIHOOD_TOLERANCE: f64 = 1e-3;
+const LIKELIHOOD_TOLERANCE: f64 = 1e-2;
 
 /// Projected BFGS on the box [lo, up] in u = ln t, with Armijo backtracking along the
 /// projected path. Variables at a bound whose gradient pushes outwards are held fixed.
 /// A search that comes within 0.1 (in ln t) of one of the `known` optima, no better than it,
-/// stops there: it is on its way to the same optimum.
+/// stops there: it is on its way to the same optimum. `h0` is a starting inverse Hessian.
 fn local_search(
     obj: &Objective,
     u0: &[f64],
+    h0: Option<&Vec<Vec<f64>>>,
     lo: &[f64],
     up: &[f64],
     max_iterations: usize,
@@ -395,18 +446,30 @@ fn local_search(
     let t_of = |u: &[f64]| -> Vec<f64> { u.iter().map(|v| v.exp()).collect() };
     let mut x = clamp(u0);
     let (mut f, mut g) = obj.value_and_log_gradient(&t_of(&x))?;
-    let mut h = identity(q);
-    let mut scaled = false;
+    let mut h = h0.cloned().unwrap_or_else(|| identity(q));
+    let mut scaled = h0.is_some();
     for _ in 0..max_iterations {
         let free: Vec<bool> = (0..q)
             .map(|j| !((x[j] <= lo[j] && g[j] > 0.0) || (x[j] >= up[j] && g[j] < 0.0)))
             .collect();
-        let pg = (0..q).filter(|&j| free[j]).map(|j| g[j].abs()).fold(0.0, f64::max);
+        let pg = (0..q)
+            .filter(|&j| free[j])
+            .map(|j| g[j].abs())
+            .fold(0.0, f64::max);
         if pg < 1e-8 {
             break;
         }
         let mut p: Vec<f64> = (0..q)
-            .map(|i| if free[i] { -(0..q).filter(|&j| free[j]).map(|j| h[i][j] * g[j]).sum::<f64>() } else { 0.0 })
+            .map(|i| {
+                if free[i] {
+                    -(0..q)
+                        .filter(|&j| free[j])
+                        .map(|j| h[i][j] * g[j])
+                        .sum::<f64>()
+                } else {
+                    0.0
+                }
+            })
             .collect();
         if dot(&p, &g) >= 0.0 {
             h = identity(q);
@@ -428,7 +491,9 @@ fn local_search(
         if sy > 1e-12 * dot(&s, &s).sqrt() * dot(&y, &y).sqrt() {
             if !scaled {
                 h = identity(q);
-                h.iter_mut().enumerate().for_each(|(i, row)| row[i] = sy / dot(&y, &y));
+                h.iter_mut()
+                    .enumerate()
+                    .for_each(|(i, row)| row[i] = sy / dot(&y, &y));
                 scaled = true;
             }
             bfgs_update(&mut h, &s, &y, sy);
@@ -439,13 +504,20 @@ fn local_search(
         g = gn;
         let joins = known.iter().any(|k| {
             f >= k.log_psi - tolerance
-                && k.t.iter().zip(&x).all(|(kt, xi)| (kt.ln() - xi).abs() < 0.1)
+                && k.t
+                    .iter()
+                    .zip(&x)
+                    .all(|(kt, xi)| (kt.ln() - xi).abs() < 0.1)
         });
         if decrease.abs() < tolerance || joins {
             break;
         }
     }
-    Some(Optimum { t: t_of(&x), log_psi: f })
+    Some(Optimum {
+        t: t_of(&x),
+        log_psi: f,
+        inverse_hessian: h,
+    })
 }
 
 /// Armijo backtracking along the projected path x + a·p; returns the accepted point.
@@ -476,7 +548,9 @@ fn line_search(
 }
 
 fn identity(q: usize) -> Vec<Vec<f64>> {
-    (0..q).map(|i| (0..q).map(|j| f64::from(u8::from(i == j))).collect()).collect()
+    (0..q)
+        .map(|i| (0..q).map(|j| f64::from(u8::from(i == j))).collect())
+        .collect()
 }
 
 /// H ← (I − ρsyᵀ) H (I − ρysᵀ) + ρssᵀ, ρ = 1/(sᵀy).

@@ -117,7 +117,10 @@ fn ball(mesh: &TriMesh, center: Vec3, radius: f64) -> Result<Vec<u32>> {
             continue;
         }
         out.push(v);
-        stack.extend(conn.neighbors(v).filter(|&w| !seen[w as usize] && inside(w)));
+        stack.extend(
+            conn.neighbors(v)
+                .filter(|&w| !seen[w as usize] && inside(w)),
+        );
     }
     Ok(out)
 }
@@ -242,7 +245,11 @@ pub struct SurfaceFit {
 pub fn fit_region(mesh: &TriMesh, region: &[u32], options: &SurfaceOptions) -> Result<SurfaceFit> {
     let (submesh, originals) = submesh(mesh, region)?;
     let (frame, plane, folded) = choose_frame(&submesh);
-    let local: Vec<[f64; 3]> = submesh.positions().iter().map(|&p| frame.local(p)).collect();
+    let local: Vec<[f64; 3]> = submesh
+        .positions()
+        .iter()
+        .map(|&p| frame.local(p))
+        .collect();
     let uv: Vec<f64> = local.iter().flat_map(|l| [l[0], l[1]]).collect();
     let heights: Vec<f64> = local.iter().map(|l| l[2]).collect();
     let theta_len = options.correlation.theta_len(2, false);
@@ -251,7 +258,11 @@ pub fn fit_region(mesh: &TriMesh, region: &[u32], options: &SurfaceOptions) -> R
         .map(|p| p.saturating_sub(6 + theta_len) / 3)
         .unwrap_or(400)
         .min(heights.len());
-    let target = options.rms.unwrap_or(if options.max_params.is_some() { 0.0 } else { 0.1 });
+    let target = options.rms.unwrap_or(if options.max_params.is_some() {
+        0.0
+    } else {
+        0.1
+    });
     let min_support = options.regression.basis_len(2) + 1;
     if budget < min_support {
         return Err(Error::InvalidInput(format!(
@@ -262,7 +273,7 @@ pub fn fit_region(mesh: &TriMesh, region: &[u32], options: &SurfaceOptions) -> R
     }
     let mut support = farthest_points(&uv, options.seeds.max(min_support).min(budget));
     let mut rounds = 0;
-    let mut theta: Option<(Vec<f64>, usize)> = None;
+    let mut theta: Option<(Vec<f64>, usize, f64)> = None;
     loop {
         rounds += 1;
         let model = fit_support(&uv, &heights, &support, options, &mut theta)?;
@@ -285,42 +296,61 @@ pub fn fit_region(mesh: &TriMesh, region: &[u32], options: &SurfaceOptions) -> R
                 one_to_one: folded == 0,
                 rounds,
             };
-            return Ok(finish(submesh, &originals, frame, model, &local, &predicted, &support, report));
+            return Ok(finish(
+                submesh, &originals, frame, model, &local, &predicted, &support, report,
+            ));
         }
         let batch = (support.len() / 4).clamp(4, 64).min(room);
         add_worst(&uv, &errors, &mut support, batch);
     }
 }
 
-/// Fits the height model on the support points; θ is searched by maximum likelihood when
-/// the support has grown by half since the last search, and kept fixed otherwise.
+/// Fits the height model on the support points; θ and the nugget are searched by maximum
+/// likelihood when the support has grown by half since the last search, and kept fixed
+/// otherwise.
 fn fit_support(
     uv: &[f64],
     heights: &[f64],
     support: &[usize],
     options: &SurfaceOptions,
-    theta: &mut Option<(Vec<f64>, usize)>,
+    theta: &mut Option<(Vec<f64>, usize, f64)>,
 ) -> Result<Kriging> {
-    let sites: Vec<f64> = support.iter().flat_map(|&i| [uv[2 * i], uv[2 * i + 1]]).collect();
+    let sites: Vec<f64> = support
+        .iter()
+        .flat_map(|&i| [uv[2 * i], uv[2 * i + 1]])
+        .collect();
     let values: Vec<f64> = support.iter().map(|&i| heights[i]).collect();
     let search = match theta {
-        Some((t, n)) if 2 * support.len() < 3 * *n => Theta::Fixed(t.clone()),
+        Some((t, n, _)) if 2 * support.len() < 3 * *n => Theta::Fixed(t.clone()),
         _ => Theta::Search(Bounds {
             lower: 1e-3,
             upper: 1e3,
             ..Bounds::default()
         }),
     };
+    // Scanned heights carry noise: the nugget is estimated with θ, then kept with it.
+    let nugget = match (&search, &theta) {
+        (Theta::Fixed(_), Some((_, _, v))) => Nugget::Fixed(*v),
+        _ => Nugget::Estimate,
+    };
     let opts = FitOptions {
         regression: options.regression,
         correlation: options.correlation,
         theta: search.clone(),
-        nugget: Nugget::Dace,
+        nugget,
         ..FitOptions::default()
     };
-    let fitted = fit(&sites, 2, &values, &opts)?;
+    // A θ kept from fewer support points can make R singular on more: search again then.
+    let fitted = match fit(&sites, 2, &values, &opts) {
+        Err(_) if matches!(search, Theta::Fixed(_)) => {
+            *theta = None;
+            return fit_support(uv, heights, support, options, theta);
+        }
+        result => result?,
+    };
     if let Theta::Search(_) = search {
-        *theta = Some((fitted.model.file().theta.clone(), support.len()));
+        let f = fitted.model.file();
+        *theta = Some((f.theta.clone(), support.len(), f.nugget));
     }
     Ok(fitted.model)
 }
@@ -355,21 +385,31 @@ fn dist2(uv: &[f64], i: usize, j: usize) -> f64 {
 }
 
 fn bounds2(uv: &[f64]) -> ([f64; 2], [f64; 2]) {
-    uv.chunks(2).fold(([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]), |(lo, hi), p| {
-        ([lo[0].min(p[0]), lo[1].min(p[1])], [hi[0].max(p[0]), hi[1].max(p[1])])
-    })
+    uv.chunks(2).fold(
+        ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
+        |(lo, hi), p| {
+            (
+                [lo[0].min(p[0]), lo[1].min(p[1])],
+                [hi[0].max(p[0]), hi[1].max(p[1])],
+            )
+        },
+    )
 }
 
 /// Farthest-point sampling in the plane, starting from the point nearest the centroid.
 fn farthest_points(uv: &[f64], count: usize) -> Vec<usize> {
     let n = uv.len() / 2;
     let start = (0..n)
-        .min_by(|&a, &b| (uv[2 * a].hypot(uv[2 * a + 1])).total_cmp(&uv[2 * b].hypot(uv[2 * b + 1])))
+        .min_by(|&a, &b| {
+            (uv[2 * a].hypot(uv[2 * a + 1])).total_cmp(&uv[2 * b].hypot(uv[2 * b + 1]))
+        })
         .unwrap_or(0);
     let mut nearest: Vec<f64> = (0..n).map(|i| dist2(uv, start, i)).collect();
     let mut chosen = vec![start];
     while chosen.len() < count.min(n) {
-        let next = (0..n).max_by(|&a, &b| nearest[a].total_cmp(&nearest[b])).unwrap_or(0);
+        let next = (0..n)
+            .max_by(|&a, &b| nearest[a].total_cmp(&nearest[b]))
+            .unwrap_or(0);
         chosen.push(next);
         for (i, d) in nearest.iter_mut().enumerate() {
             *d = d.min(dist2(uv, next, i));
@@ -386,9 +426,9 @@ fn submesh(mesh: &TriMesh, region: &[u32]) -> Result<(TriMesh, Vec<u32>)> {
     originals.sort_unstable();
     originals.dedup();
     for (k, &v) in originals.iter().enumerate() {
-        let slot = index.get_mut(v as usize).ok_or_else(|| {
-            Error::InvalidInput(format!("region: vertex {v} does not exist"))
-        })?;
+        let slot = index
+            .get_mut(v as usize)
+            .ok_or_else(|| Error::InvalidInput(format!("region: vertex {v} does not exist")))?;
         *slot = k as u32;
     }
     let faces: Vec<[u32; 3]> = mesh
@@ -408,9 +448,17 @@ fn choose_frame(mesh: &TriMesh) -> (Frame, &'static str, usize) {
         .iter()
         .fold(Vec3::new(0.0, 0.0, 0.0), |a, &p| a + p)
         * (1.0 / mesh.vertex_count() as f64);
-    let area_normal = (0..mesh.face_count() as u32).fold(Vec3::new(0.0, 0.0, 0.0), |a, f| a + mesh.face_area_vector(f));
+    let area_normal = (0..mesh.face_count() as u32).fold(Vec3::new(0.0, 0.0, 0.0), |a, f| {
+        a + mesh.face_area_vector(f)
+    });
     let (major, pca_normal) = principal_axes(mesh, origin);
-    let oriented = |n: Vec3| if n.dot(area_normal) < 0.0 { n * -1.0 } else { n };
+    let oriented = |n: Vec3| {
+        if n.dot(area_normal) < 0.0 {
+            n * -1.0
+        } else {
+            n
+        }
+    };
     let pca = frame(origin, major, oriented(pca_normal));
     let folds = |fr: &Frame| {
         (0..mesh.face_count() as u32)

@@ -33,11 +33,23 @@ impl Table {
                 .split(',')
                 .map(|c| c.trim().parse::<f64>().ok().filter(|v| v.is_finite()))
                 .collect::<Option<_>>()
-                .ok_or_else(|| ParseError::at(Location::Line(n), format!("expected {} finite numbers separated by commas, found '{line}'", names.len())))?;
+                .ok_or_else(|| {
+                    ParseError::at(
+                        Location::Line(n),
+                        format!(
+                            "expected {} finite numbers separated by commas, found '{line}'",
+                            names.len()
+                        ),
+                    )
+                })?;
             if row.len() != names.len() {
                 return Err(ParseError::at(
                     Location::Line(n),
-                    format!("{} values, but the header has {} columns", row.len(), names.len()),
+                    format!(
+                        "{} values, but the header has {} columns",
+                        row.len(),
+                        names.len()
+                    ),
                 ));
             }
             rows.push(row);
