@@ -559,17 +559,28 @@ fn two_stage_search_on_a_subset_refines_on_all_sites() {
     let fitted = fit(&sites, 2, &values, &options).unwrap();
     assert_eq!(fitted.report.subset_size, 60);
     assert!(fitted.report.subset_evaluations > 0 && fitted.report.evaluations > 0);
-    // Refined on all sites: the likelihood gradient vanishes or θ sits on a bound.
-    let g = fitted.model.log_likelihood_gradient();
-    let theta = &fitted.model.file().theta;
-    for (k, t) in theta.iter().enumerate() {
-        let on_bound = (t / 1e-3 - 1.0).abs() < 1e-9 || (t / 1e2 - 1.0).abs() < 1e-9;
-        assert!(
-            on_bound || (g[k] * t).abs() < 1e-2 * fitted.model.len() as f64,
-            "θ {t}: ∂ll/∂ln θ = {}",
-            g[k] * t
-        );
-    }
+    // Refined on all sites: at least as good as DACE's boxmin there, and within 1% of the
+    // one-stage multistart. (The gradient need not vanish: on smooth data the maximum sits
+    // where R + nugget stops being numerically positive definite.)
+    let ll = fitted.model.file().log_likelihood;
+    let boxmin = fit(&sites, 2, &values, &search_options(Search::Boxmin)).unwrap();
+    let one_stage = fit(
+        &sites,
+        2,
+        &values,
+        &search_options(Search::Multistart(MultistartOptions::default())),
+    )
+    .unwrap();
+    let (lb, lo) = (
+        boxmin.model.file().log_likelihood,
+        one_stage.model.file().log_likelihood,
+    );
+    eprintln!("two-stage {ll:.3}, one-stage {lo:.3}, boxmin {lb:.3}");
+    assert!(ll >= lb - 1e-6 * lb.abs(), "two-stage {ll} < boxmin {lb}");
+    assert!(
+        ll >= lo - 0.01 * lo.abs(),
+        "two-stage {ll} far below one-stage {lo}"
+    );
 }
 
 #[test]
