@@ -5,6 +5,7 @@ mod curvature;
 mod demo;
 mod geodesic;
 mod info;
+mod krige;
 mod repair;
 mod shape;
 
@@ -28,6 +29,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Shape(a) => shape::run(a, steps),
         Command::Geodesic(a) => geodesic::run(a, steps),
         Command::Curvature(a) => curvature::run(a, steps),
+        Command::Krige(a) => krige::run(a, steps),
     }
 }
 

@@ -7,6 +7,7 @@ mod curvature_bench;
 mod curvature_sections;
 mod geodesic;
 mod io;
+mod kriging;
 mod properties;
 mod repair;
 mod shared_data;
