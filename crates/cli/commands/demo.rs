@@ -4,10 +4,14 @@
 //! binary so the demo runs from any directory. The demo validates the scan, shows what
 //! `repair` would do, and measures geodesic distances from the most protruding point (the
 //! nose tip in this upright, z-forward frame) to the leftmost and rightmost points, along
-//! edges and with the paper's direction method; it grows as capabilities land.
+//! edges and with the paper's direction method, and estimates the principal curvatures
+//! (sections-fit) with the convex/concave/saddle decomposition; it grows as capabilities land.
 
 use anyhow::Result;
 use serde::Serialize;
+use trimetric::curvature::{
+    self, default_flat_threshold, Class, SectionsFitOptions, VertexCurvature,
+};
 use trimetric::geodesic::{self, Method};
 use trimetric::io::{self, Format};
 use trimetric::repair::{self, Action, RepairOptions};
@@ -27,6 +31,34 @@ struct DemoJson<'a> {
     validation: &'a Report,
     repair_would: &'a [Action],
     geodesics: &'a [Measurement],
+    curvature: &'a Shape,
+}
+
+/// Curvature of the sample: class counts and the nose tip's principal curvatures.
+#[derive(Serialize)]
+struct Shape {
+    method: &'static str,
+    classes: std::collections::BTreeMap<&'static str, usize>,
+    nose_tip: Option<VertexCurvature>,
+    seconds: f64,
+}
+
+/// The sections-fit curvature of `mesh`, summarised.
+fn shape(mesh: &TriMesh) -> Result<Shape> {
+    let method = curvature::Method::SectionsFit(SectionsFitOptions::default());
+    let started = std::time::Instant::now();
+    let field = curvature::estimate(mesh, &method)?;
+    let flat = default_flat_threshold(mesh.bounding_box().map_or(0.0, |b| b.diagonal()));
+    let counts = field.class_counts(flat);
+    Ok(Shape {
+        method: method.name(),
+        classes: Class::ALL
+            .iter()
+            .map(|c| (c.name(), counts[*c as usize]))
+            .collect(),
+        nose_tip: field.values.get(nose_tip(mesh) as usize).copied().flatten(),
+        seconds: started.elapsed().as_secs_f64(),
+    })
 }
 
 /// One demo distance: from the nose tip to an extreme point, by one method.
@@ -48,8 +80,13 @@ fn extreme(mesh: &TriMesh, key: impl Fn(trimetric::Vec3) -> f64) -> u32 {
 }
 
 /// Geodesics from the nose tip to the leftmost and rightmost points, by edge and directions.
+/// The most protruding vertex: the nose tip in the sample's upright, z-forward frame.
+fn nose_tip(mesh: &TriMesh) -> u32 {
+    extreme(mesh, |p| p.z)
+}
+
 fn measure(mesh: &TriMesh) -> Result<Vec<Measurement>> {
-    let tip = extreme(mesh, |p| p.z);
+    let tip = nose_tip(mesh);
     let sides = [
         ("leftmost point", extreme(mesh, |p| -p.x)),
         ("rightmost point", extreme(mesh, |p| p.x)),
@@ -87,6 +124,8 @@ pub fn run(args: DemoArgs, mut steps: Steps) -> Result<()> {
     });
     let (geodesics, _) = steps.run("measuring geodesics", || measure(&mesh));
     let geodesics = geodesics?;
+    let (shape, _) = steps.run("estimating curvature", || shape(&mesh));
+    let shape = shape?;
     drop(steps);
     if args.json {
         return output::print_json(&DemoJson {
@@ -94,6 +133,7 @@ pub fn run(args: DemoArgs, mut steps: Steps) -> Result<()> {
             validation: &report,
             repair_would: &fixed.actions,
             geodesics: &geodesics,
+            curvature: &shape,
         });
     }
     let mut text = String::from("trimetric demo: validation report of the bundled face scan\n\n");
@@ -111,6 +151,23 @@ pub fn run(args: DemoArgs, mut steps: Steps) -> Result<()> {
             fmt(m.geodesic),
             fmt(m.path_length),
             m.seconds
+        ));
+    }
+    text.push_str(&format!(
+        "\ncurvature ({}, {:.2} s): vertices convex {}  concave {}  saddle {}  flat {}\n",
+        shape.method,
+        shape.seconds,
+        shape.classes["convex"],
+        shape.classes["concave"],
+        shape.classes["saddle"],
+        shape.classes["flat"]
+    ));
+    if let Some(c) = shape.nose_tip {
+        text.push_str(&format!(
+            "  nose tip: k1 {:.4}  k2 {:.4} per mm ({})\n",
+            c.k1,
+            c.k2,
+            c.class(0.0).name()
         ));
     }
     output::print(&text)
