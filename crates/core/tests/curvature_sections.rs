@@ -8,7 +8,7 @@
 
 use trimetric::curvature::{
     compare, default_flat_threshold, estimate, estimate_noise, CurvatureError, Flags, Method,
-    SectionsFitOptions, SectionsOptions,
+    SectionsFitOptions, SectionsOptions, VertexCurvature,
 };
 use trimetric::shapes::{add_normal_noise, AnalyticSurface, Layout, NoiseLevel};
 use trimetric::{TriMesh, Vec3};
@@ -176,6 +176,37 @@ fn the_noise_estimate_tracks_the_true_noise() {
     }
 }
 
+/// Asserts that `method` gives on `other` the curvatures `expect` derives from those on
+/// `mesh`: median relative difference below `rel`; single vertices may differ by up to 5%
+/// where a vertex lies exactly on a cutting plane and is assigned to the other side.
+fn assert_same_field(
+    method: &Method,
+    mesh: &TriMesh,
+    other: &TriMesh,
+    expect: impl Fn(VertexCurvature) -> (f64, f64),
+    rel: f64,
+) {
+    let a = estimate(mesh, method).unwrap();
+    let b = estimate(other, method).unwrap();
+    let diffs: Vec<f64> = a
+        .values
+        .iter()
+        .zip(&b.values)
+        .map(|(x, y)| {
+            let (x, y) = (x.unwrap(), y.unwrap());
+            let (k1, k2) = expect(x);
+            ((k1 - y.k1).abs() + (k2 - y.k2).abs()) / x.curvedness()
+        })
+        .collect();
+    let worst = diffs.iter().copied().fold(0.0, f64::max);
+    let typical = median(diffs);
+    assert!(
+        typical < rel && worst < 5e-2,
+        "{}: median {typical}, worst {worst}",
+        method.name()
+    );
+}
+
 #[test]
 fn reversed_faces_flip_the_signs() {
     let test = AnalyticSurface::standard("torus")
@@ -190,25 +221,10 @@ fn reversed_faces_flip_the_signs() {
             .collect(),
     )
     .unwrap();
+    // Reversed faces: the normal flips, so k1 becomes −k2 and k2 becomes −k1.
+    let negated = |c: VertexCurvature| (-c.k2, -c.k1);
     for (method, rel) in [(paper(), 1e-9), (successor(), 1e-9)] {
-        let a = estimate(&test.mesh, &method).unwrap();
-        let b = estimate(&flipped, &method).unwrap();
-        let diffs: Vec<f64> = a
-            .values
-            .iter()
-            .zip(&b.values)
-            .map(|(x, y)| {
-                let (x, y) = (x.unwrap(), y.unwrap());
-                ((x.k1 + y.k2).abs() + (x.k2 + y.k1).abs()) / x.curvedness()
-            })
-            .collect();
-        let worst = diffs.iter().copied().fold(0.0, f64::max);
-        let typical = median(diffs);
-        assert!(
-            typical < rel && worst < 5e-2,
-            "{}: median {typical}, worst {worst}",
-            method.name()
-        );
+        assert_same_field(&method, &test.mesh, &flipped, negated, rel);
     }
 }
 
@@ -228,24 +244,7 @@ fn a_rigid_motion_changes_nothing() {
     )
     .unwrap();
     for (method, rel) in [(paper(), 1e-9), (successor(), 1e-5)] {
-        let a = estimate(&test.mesh, &method).unwrap();
-        let b = estimate(&moved, &method).unwrap();
-        let diffs: Vec<f64> = a
-            .values
-            .iter()
-            .zip(&b.values)
-            .map(|(x, y)| {
-                let (x, y) = (x.unwrap(), y.unwrap());
-                ((x.k1 - y.k1).abs() + (x.k2 - y.k2).abs()) / x.curvedness()
-            })
-            .collect();
-        let worst = diffs.iter().copied().fold(0.0, f64::max);
-        let typical = median(diffs);
-        assert!(
-            typical < rel && worst < 5e-2,
-            "{}: median {typical}, worst {worst}",
-            method.name()
-        );
+        assert_same_field(&method, &test.mesh, &moved, |c| (c.k1, c.k2), rel);
     }
 }
 
