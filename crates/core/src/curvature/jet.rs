@@ -17,8 +17,8 @@
 use super::lsq::Lsq;
 use super::monge::MongeDerivatives;
 use super::{
-    boundary_flags, local_scale, per_vertex, vertex_normals, ClusterScratch, CurvatureField, Flags,
-    Frame, Neighbourhood, VertexCurvature,
+    local_scale, per_cluster, vertex_normals, CurvatureField, Flags, Frame, Neighbourhood,
+    VertexCurvature,
 };
 use crate::error::{Error, Result};
 use crate::math::Vec3;
@@ -78,17 +78,10 @@ impl JetOptions {
 /// Jet-fitting curvature of every vertex (see the [module docs](self)).
 pub(crate) fn estimate(mesh: &TriMesh, opts: &JetOptions) -> CurvatureField {
     let normals = vertex_normals(mesh);
-    per_vertex(
-        mesh,
-        || ClusterScratch::new(mesh),
-        |scratch, v| {
-            let cluster = scratch.gather(mesh, &opts.neighbourhood, v);
-            let mut flags = boundary_flags(mesh, v, cluster);
-            let value = fitting_frame(mesh, normals[v as usize], cluster, opts.frame)
-                .and_then(|frame| fit(mesh, &frame, cluster, opts.degree, &mut flags));
-            (value, flags)
-        },
-    )
+    per_cluster(mesh, &opts.neighbourhood, |v, cluster, flags| {
+        fitting_frame(mesh, normals[v as usize], cluster, opts.frame)
+            .and_then(|frame| fit(mesh, &frame, cluster, opts.degree, flags))
+    })
 }
 
 /// Number of coefficients of a jet of degree `d`.

@@ -226,6 +226,29 @@ pub(crate) fn boundary_flags(mesh: &TriMesh, v: u32, cluster: &RingCluster) -> F
     flags
 }
 
+/// Runs `estimate_cluster(v, neighbourhood of v, flags)` for every vertex in parallel, with the
+/// boundary flags of [`boundary_flags`] preset: the driver of the neighbourhood-fitting
+/// estimators.
+pub(crate) fn per_cluster<F>(
+    mesh: &TriMesh,
+    hood: &Neighbourhood,
+    estimate_cluster: F,
+) -> CurvatureField
+where
+    F: Fn(u32, &RingCluster, &mut Flags) -> Option<VertexCurvature> + Sync + Send,
+{
+    per_vertex(
+        mesh,
+        || ClusterScratch::new(mesh),
+        |scratch, v| {
+            let cluster = scratch.gather(mesh, hood, v);
+            let mut flags = boundary_flags(mesh, v, cluster);
+            let value = estimate_cluster(v, cluster, &mut flags);
+            (value, flags)
+        },
+    )
+}
+
 /// Runs `estimate_vertex` for every vertex in parallel, each thread with its own scratch
 /// from `scratch`, and assembles the field. Estimates with a non-finite number become
 /// missing, so no NaN leaks whatever the input.

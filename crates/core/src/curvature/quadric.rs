@@ -11,8 +11,7 @@
 use super::lsq::Lsq;
 use super::monge::MongeDerivatives;
 use super::{
-    boundary_flags, local_scale, per_vertex, vertex_normals, ClusterScratch, CurvatureField, Frame,
-    Neighbourhood, VertexCurvature,
+    local_scale, per_cluster, vertex_normals, CurvatureField, Frame, Neighbourhood, VertexCurvature,
 };
 use crate::error::Result;
 use crate::math::Vec3;
@@ -53,15 +52,9 @@ impl QuadricOptions {
 /// Quadric-fitting curvature of every vertex (see the [module docs](self)).
 pub(crate) fn estimate(mesh: &TriMesh, opts: &QuadricOptions) -> CurvatureField {
     let normals = vertex_normals(mesh);
-    per_vertex(
-        mesh,
-        || ClusterScratch::new(mesh),
-        |scratch, v| {
-            let cluster = scratch.gather(mesh, &opts.neighbourhood, v);
-            let value = fit(mesh, normals[v as usize], cluster, opts.constant);
-            (value, boundary_flags(mesh, v, cluster))
-        },
-    )
+    per_cluster(mesh, &opts.neighbourhood, |v, cluster, _| {
+        fit(mesh, normals[v as usize], cluster, opts.constant)
+    })
 }
 
 /// The fitted quadric's curvature at the centre of `cluster`; `None` when the vertex has no
