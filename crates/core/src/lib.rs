@@ -33,6 +33,7 @@
 
 pub mod curvature;
 pub mod error;
+pub mod face;
 pub mod geodesic;
 pub mod geometry;
 pub mod io;

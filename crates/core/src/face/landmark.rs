@@ -1,0 +1,163 @@
+//! Named anthropometric landmarks on a mesh and their JSON file.
+//!
+//! The file is
+//! `{"units": "mm", "landmarks": {"prn": {"position": [x, y, z], "vertex": i, "confidence": c},
+//! ...}, "missing": ["gn", ...], "symmetry_plane": {"point": [..], "normal": [..]}}`.
+//! Names are Farkas abbreviations; `_r` / `_l` are the subject's right / left.
+//! A file written by hand may leave out `vertex`, `confidence`, `missing` and
+//! `symmetry_plane`; [`LandmarkSet::snap`] puts given positions onto the surface.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use crate::error::{Error, ParseError, Result};
+use crate::face::plane::Plane;
+use crate::math::Vec3;
+use crate::mesh::TriMesh;
+use crate::spatial::SurfaceIndex;
+
+/// Length unit of a scan.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Units {
+    /// Millimetres (the usual unit of face scanners).
+    #[default]
+    Mm,
+    /// Centimetres.
+    Cm,
+    /// Metres.
+    M,
+}
+
+impl Units {
+    /// Millimetres per unit.
+    pub fn millimetres(self) -> f64 {
+        match self {
+            Units::Mm => 1.0,
+            Units::Cm => 10.0,
+            Units::M => 1000.0,
+        }
+    }
+
+    /// The unit's name as written in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Units::Mm => "mm",
+            Units::Cm => "cm",
+            Units::M => "m",
+        }
+    }
+
+    /// Parses `mm`, `cm` or `m`.
+    pub fn parse(text: &str) -> Option<Units> {
+        match text {
+            "mm" => Some(Units::Mm),
+            "cm" => Some(Units::Cm),
+            "m" => Some(Units::M),
+            _ => None,
+        }
+    }
+}
+
+/// One landmark: a point of the surface.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Landmark {
+    /// Position on the surface.
+    pub position: Vec3,
+    /// The mesh vertex nearest to the position.
+    #[serde(default)]
+    pub vertex: u32,
+    /// How sure the detector is, in [0, 1] (1 for landmarks given by the user).
+    #[serde(default = "one")]
+    pub confidence: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// Named landmarks of one scan, with the names that could not be found and the mid-sagittal
+/// plane when known.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct LandmarkSet {
+    /// Length unit of the scan.
+    #[serde(default)]
+    pub units: Units,
+    /// Landmarks by Farkas name.
+    pub landmarks: BTreeMap<String, Landmark>,
+    /// Names looked for but not found (occluded, outside the scan, not confident).
+    #[serde(default)]
+    pub missing: Vec<String>,
+    /// The mid-sagittal plane, normal towards the subject's left.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub symmetry_plane: Option<Plane>,
+}
+
+impl LandmarkSet {
+    /// The landmark called `name`, if present.
+    pub fn get(&self, name: &str) -> Option<&Landmark> {
+        self.landmarks.get(name)
+    }
+
+    /// The position of landmark `name`, if present.
+    pub fn position(&self, name: &str) -> Option<Vec3> {
+        self.get(name).map(|l| l.position)
+    }
+
+    /// Moves every landmark onto the closest point of `mesh` and sets its nearest vertex.
+    /// Fails, naming the landmark, when a position is not finite or the mesh has no faces.
+    pub fn snap(&mut self, mesh: &TriMesh, index: &SurfaceIndex) -> Result<()> {
+        for (name, l) in &mut self.landmarks {
+            let hit = index.closest_point(mesh, l.position).ok_or_else(|| {
+                Error::InvalidInput(format!(
+                    "landmark {name}: position {:?} cannot be snapped to the surface",
+                    l.position.to_array()
+                ))
+            })?;
+            l.position = hit.point;
+            l.vertex = index
+                .nearest_vertex(mesh, hit.point)
+                .expect("a mesh with an indexed face has an indexed vertex");
+        }
+        Ok(())
+    }
+
+    /// The set as pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default() + "\n"
+    }
+
+    /// A set from JSON text.
+    pub fn from_json(text: &str) -> Result<LandmarkSet> {
+        let set: LandmarkSet = serde_json::from_str(text)
+            .map_err(|e| ParseError::whole(format!("not a landmark file: {e}")))?;
+        if let Some((name, _)) = set
+            .landmarks
+            .iter()
+            .find(|(_, l)| !l.position.is_finite() || !(0.0..=1.0).contains(&l.confidence))
+        {
+            return Err(ParseError::whole(format!(
+                "landmark {name}: position must be finite and confidence in [0, 1]"
+            ))
+            .into());
+        }
+        Ok(set)
+    }
+
+    /// Writes the set to a JSON file atomically.
+    pub fn save(&self, path: &Path) -> Result<()> {
+        crate::io::atomic::write(path, self.to_json().as_bytes())
+    }
+
+    /// Reads a set from a JSON file; errors name the file.
+    pub fn load(path: &Path) -> Result<LandmarkSet> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        LandmarkSet::from_json(&text).map_err(|e| match e {
+            Error::Parse(mut p) => {
+                p.path = Some(path.to_path_buf());
+                Error::Parse(p)
+            }
+            other => other,
+        })
+    }
+}
