@@ -214,3 +214,55 @@ impl Aabb {
         dx * dx + dy * dy + dz * dz
     }
 }
+
+/// Eigenvalues (ascending) and unit eigenvectors of a symmetric 3×3 matrix, by cyclic Jacobi
+/// rotations (Golub & Van Loan, §8.5); `None` if the matrix is not finite.
+///
+/// ```
+/// let (values, vectors) = trimetric::math::symmetric_eigen3([[2.0, 0.0, 0.0], [0.0, 3.0, 0.0], [0.0, 0.0, 1.0]]).unwrap();
+/// assert_eq!(values, [1.0, 2.0, 3.0]);
+/// assert_eq!(vectors[0].z.abs(), 1.0);
+/// ```
+pub fn symmetric_eigen3(mut a: [[f64; 3]; 3]) -> Option<([f64; 3], [Vec3; 3])> {
+    let mut v = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    let off = |a: &[[f64; 3]; 3]| a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+    let size: f64 = a.iter().flatten().map(|x| x * x).sum();
+    if !size.is_finite() {
+        return None;
+    }
+    for _ in 0..16 {
+        if off(&a) <= 1e-30 * size {
+            break;
+        }
+        for (p, q) in [(0, 1), (0, 2), (1, 2)] {
+            if a[p][q] == 0.0 {
+                continue;
+            }
+            let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+            let t = theta.signum() / (theta.abs() + theta.hypot(1.0));
+            let c = 1.0 / t.hypot(1.0);
+            let s = t * c;
+            let rotate_columns = |m: &mut [[f64; 3]; 3]| {
+                for row in m.iter_mut() {
+                    let (x, y) = (row[p], row[q]);
+                    row[p] = c * x - s * y;
+                    row[q] = s * x + c * y;
+                }
+            };
+            rotate_columns(&mut a);
+            rotate_columns(&mut v);
+            let (rp, rq) = (a[p], a[q]);
+            for k in 0..3 {
+                a[p][k] = c * rp[k] - s * rq[k];
+                a[q][k] = s * rp[k] + c * rq[k];
+            }
+        }
+    }
+    let mut order = [0, 1, 2];
+    order.sort_by(|&i, &j| a[i][i].total_cmp(&a[j][j]));
+    let vector = |i: usize| Vec3::new(v[0][i], v[1][i], v[2][i]).normalized();
+    Some((
+        order.map(|i| a[i][i]),
+        [vector(order[0])?, vector(order[1])?, vector(order[2])?],
+    ))
+}

@@ -2,10 +2,14 @@
 //! (Farkas names), measurements between them and a left/right Symmetry Index.
 //!
 //! - [`plane`]: [`Plane`], mirror reflection.
+//! - [`frame`]: [`FaceFrame`] and mirror-plane registration ([`frame::refine_mirror_plane`]).
 //! - [`landmark`]: [`Landmark`], [`LandmarkSet`] and its JSON file format, [`Units`].
 
+mod cloud;
+pub mod frame;
 pub mod landmark;
 pub mod plane;
 
+pub use frame::{FaceFrame, MirrorFit};
 pub use landmark::{Landmark, LandmarkSet, Units};
 pub use plane::Plane;

@@ -243,7 +243,7 @@ pub struct SurfaceFit {
 
 /// Fits a height model to a region's vertices (see the module documentation).
 pub fn fit_region(mesh: &TriMesh, region: &[u32], options: &SurfaceOptions) -> Result<SurfaceFit> {
-    let (submesh, originals) = submesh(mesh, region)?;
+    let (submesh, originals) = mesh.submesh(region)?;
     let (frame, plane, folded) = choose_frame(&submesh);
     let local: Vec<[f64; 3]> = submesh
         .positions()
@@ -418,29 +418,6 @@ fn farthest_points(uv: &[f64], count: usize) -> Vec<usize> {
     chosen
 }
 
-/// The region as its own mesh (faces with all three vertices in the region) and the
-/// original index of each of its vertices.
-fn submesh(mesh: &TriMesh, region: &[u32]) -> Result<(TriMesh, Vec<u32>)> {
-    let mut index = vec![u32::MAX; mesh.vertex_count()];
-    let mut originals = region.to_vec();
-    originals.sort_unstable();
-    originals.dedup();
-    for (k, &v) in originals.iter().enumerate() {
-        let slot = index
-            .get_mut(v as usize)
-            .ok_or_else(|| Error::InvalidInput(format!("region: vertex {v} does not exist")))?;
-        *slot = k as u32;
-    }
-    let faces: Vec<[u32; 3]> = mesh
-        .faces()
-        .iter()
-        .filter(|f| f.iter().all(|&v| index[v as usize] != u32::MAX))
-        .map(|f| f.map(|v| index[v as usize]))
-        .collect();
-    let positions = originals.iter().map(|&v| mesh.position(v)).collect();
-    Ok((TriMesh::new(positions, faces)?, originals))
-}
-
 /// The PCA plane, or the mean-normal plane when it folds fewer faces.
 fn choose_frame(mesh: &TriMesh) -> (Frame, &'static str, usize) {
     let origin = mesh
@@ -506,12 +483,10 @@ fn principal_axes(mesh: &TriMesh, origin: Vec3) -> (Vec3, Vec3) {
             }
         }
     }
-    let m = faer::Mat::from_fn(3, 3, |i, j| c[i][j]);
-    let column = |u: faer::MatRef<'_, f64>, k: usize| Vec3::new(u[(0, k)], u[(1, k)], u[(2, k)]);
-    match m.self_adjoint_eigen(faer::Side::Lower) {
-        // Eigenvalues ascending: the last column is the major axis, the first the normal.
-        Ok(e) => (column(e.U(), 2), column(e.U(), 0)),
-        Err(_) => (Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 0.0, 1.0)),
+    match crate::math::symmetric_eigen3(c) {
+        // Eigenvalues ascending: the last vector is the major axis, the first the normal.
+        Some((_, v)) => (v[2], v[0]),
+        None => (Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 0.0, 1.0)),
     }
 }
 

@@ -115,6 +115,37 @@ impl TriMesh {
             .get_or_init(|| Connectivity::new(self.positions.len(), &self.faces))
     }
 
+    /// The part of the mesh on the given vertices, as its own mesh: the faces with all three
+    /// corners among `vertices`, and, for each vertex of the new mesh, its index here
+    /// (sorted, duplicates removed). Fails naming a vertex that does not exist.
+    ///
+    /// ```
+    /// let grid = trimetric::shapes::plane_grid(2, 2, 1.0, 1.0); // 3 x 3 vertices, 8 faces
+    /// let (part, originals) = grid.submesh(&[0, 1, 3, 4]).unwrap();
+    /// assert_eq!((part.vertex_count(), part.face_count()), (4, 2));
+    /// assert_eq!(originals, vec![0, 1, 3, 4]);
+    /// ```
+    pub fn submesh(&self, vertices: &[u32]) -> Result<(TriMesh, Vec<u32>)> {
+        let mut index = vec![u32::MAX; self.vertex_count()];
+        let mut originals = vertices.to_vec();
+        originals.sort_unstable();
+        originals.dedup();
+        for (k, &v) in originals.iter().enumerate() {
+            let slot = index.get_mut(v as usize).ok_or_else(|| {
+                Error::InvalidInput(format!("submesh: vertex {v} does not exist"))
+            })?;
+            *slot = k as u32;
+        }
+        let faces: Vec<[u32; 3]> = self
+            .faces
+            .iter()
+            .filter(|f| f.iter().all(|&v| index[v as usize] != u32::MAX))
+            .map(|f| f.map(|v| index[v as usize]))
+            .collect();
+        let positions = originals.iter().map(|&v| self.position(v)).collect();
+        Ok((TriMesh::new(positions, faces)?, originals))
+    }
+
     /// Takes the mesh apart into positions and faces.
     pub fn into_parts(self) -> (Vec<Vec3>, Vec<[u32; 3]>) {
         (self.positions, self.faces)

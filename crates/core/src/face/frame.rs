@@ -1,0 +1,283 @@
+//! The face's frame (nose tip, up, forward) and its mid-sagittal plane, found in any pose.
+//!
+//! How ([`detect_frame`]), with lengths in millimetres:
+//! 1. The surface is sampled every 2 mm ([`Cloud`]). Each sample's *protrusion* is its height
+//!    along its normal above the centroid of the surface within 25 mm: the nose tip is the
+//!    most protruding point of a face at that scale (chin, brows, cheeks and the back of a
+//!    head are flatter).
+//! 2. For the most protruding candidates (at least 30 mm apart), a mirror plane through the
+//!    candidate and its normal is searched over 36 rotations about the normal, the best refined
+//!    by mirror ICP ([`refine_mirror_plane`]) over the surface within 70 mm. The candidate
+//!    whose region is most mirror-symmetric, weighted by protrusion, is the nose tip.
+//! 3. Forward is the mean normal of the face around the tip, within the plane. Up is the
+//!    direction in the plane along which the surface stays closest to the tip: the nasal
+//!    dorsum rises gently towards the forehead, while below the tip the columella drops back
+//!    to the lip.
+//!
+//! Every step uses only distances, normals and reflections, so the result moves with the scan
+//! under any rigid motion.
+
+use rayon::prelude::*;
+
+use crate::error::{Error, Result};
+use crate::face::cloud::Cloud;
+use crate::face::plane::Plane;
+use crate::math::Vec3;
+use crate::mesh::TriMesh;
+use crate::spatial::SurfaceIndex;
+
+/// Sample spacing, mm.
+const SPACING: f64 = 2.0;
+/// Ball radius of the protrusion measure, mm.
+const PROTRUSION_RADIUS: f64 = 25.0;
+/// Nose-tip candidates are at least this far apart, mm.
+const CANDIDATE_SEPARATION: f64 = 30.0;
+/// Candidates examined.
+const CANDIDATES: usize = 6;
+/// Radius of the region whose mirror symmetry is measured, mm.
+const MIRROR_RADIUS: f64 = 70.0;
+/// Rotations of the initial plane about the tip normal.
+const PLANE_ANGLES: usize = 36;
+
+/// A right-handed orthonormal frame attached to the face: origin at the nose tip, `left`
+/// towards the subject's left (normal of the mid-sagittal plane), `up` towards the forehead,
+/// `forward` out of the face (`left = up × forward`).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FaceFrame {
+    /// The nose tip.
+    pub origin: Vec3,
+    /// Towards the subject's left.
+    pub left: Vec3,
+    /// Towards the top of the head.
+    pub up: Vec3,
+    /// Out of the face.
+    pub forward: Vec3,
+}
+
+impl FaceFrame {
+    /// Coordinates of `p` in the frame: `(left, up, forward)`.
+    pub fn to_local(&self, p: Vec3) -> Vec3 {
+        let d = p - self.origin;
+        Vec3::new(d.dot(self.left), d.dot(self.up), d.dot(self.forward))
+    }
+
+    /// The point with frame coordinates `l`.
+    pub fn to_world(&self, l: Vec3) -> Vec3 {
+        self.origin + self.left * l.x + self.up * l.y + self.forward * l.z
+    }
+
+    /// The mid-sagittal plane: through the origin, normal `left`.
+    pub fn plane(&self) -> Plane {
+        Plane {
+            point: self.origin,
+            normal: self.left,
+        }
+    }
+}
+
+/// A mirror plane fitted to a surface, with how well the surface matches its mirror image.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct MirrorFit {
+    /// The plane.
+    pub plane: Plane,
+    /// RMS distance between mirrored samples and the surface, over the inliers (mesh units).
+    pub rms: f64,
+    /// Fraction of the samples used as inliers in the last iteration.
+    pub inlier_fraction: f64,
+    /// ICP iterations run.
+    pub iterations: usize,
+}
+
+/// Options of the mirror ICP.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MirrorOptions {
+    /// Fraction of the correspondences kept (the closest ones), in (0, 1].
+    pub keep: f64,
+    /// Correspondences farther than this are never used (mesh units).
+    pub max_distance: f64,
+    /// Iteration limit.
+    pub max_iterations: usize,
+}
+
+impl MirrorOptions {
+    /// 80% trimming, 10 mm cut-off, 50 iterations, for a mesh with the given millimetres per
+    /// unit.
+    pub fn for_units(mm_per_unit: f64) -> MirrorOptions {
+        MirrorOptions {
+            keep: 0.8,
+            max_distance: 10.0 / mm_per_unit,
+            max_iterations: 50,
+        }
+    }
+}
+
+/// Refines `initial` into the mirror plane of the whole surface by trimmed mirror ICP: reflect
+/// surface samples, match each to the closest surface point, re-fit the plane to the matches
+/// (normal along the matched pairs' differences, through their midpoints), repeat. Assumes mm
+/// units for the sampling (2 mm) and the cut-off (10 mm); see [`refine_mirror_plane_with`].
+///
+/// ```
+/// use trimetric::{face::{frame::refine_mirror_plane, Plane}, spatial::SurfaceIndex, Vec3};
+/// use trimetric::shapes::{AnalyticSurface, Layout};
+/// // An ellipsoid is mirror-symmetric about x = 0; start 10° off and 3 mm aside.
+/// let ellipsoid = AnalyticSurface::Ellipsoid { a: 60.0, b: 80.0, c: 40.0 };
+/// let mesh = ellipsoid.mesh(20_000, Layout::Regular).mesh;
+/// let index = SurfaceIndex::new(&mesh);
+/// let tilted = Vec3::new(1.0, 10f64.to_radians().tan(), 0.0);
+/// let fit = refine_mirror_plane(&mesh, &index, Plane::new(Vec3::new(3.0, 0.0, 0.0), tilted).unwrap()).unwrap();
+/// assert!(fit.plane.normal.x.abs() > 0.9999, "{:?}", fit.plane);
+/// assert!(fit.plane.signed_distance(Vec3::ZERO).abs() < 0.1);
+/// ```
+pub fn refine_mirror_plane(
+    mesh: &TriMesh,
+    index: &SurfaceIndex,
+    initial: Plane,
+) -> Result<MirrorFit> {
+    let cloud = Cloud::new(mesh, SPACING, SPACING);
+    refine_mirror_plane_with(
+        mesh,
+        index,
+        &cloud.points,
+        initial,
+        &MirrorOptions::for_units(1.0),
+    )
+}
+
+/// [`refine_mirror_plane`] over the given sample points, with explicit options.
+pub fn refine_mirror_plane_with(
+    mesh: &TriMesh,
+    index: &SurfaceIndex,
+    samples: &[Vec3],
+    initial: Plane,
+    options: &MirrorOptions,
+) -> Result<MirrorFit> {
+    if samples.is_empty() {
+        return Err(Error::InvalidInput(
+            "mirror plane: no surface samples".into(),
+        ));
+    }
+    let mut plane = initial;
+    let mut fit = MirrorFit {
+        plane,
+        rms: f64::INFINITY,
+        inlier_fraction: 0.0,
+        iterations: 0,
+    };
+    for iteration in 1..=options.max_iterations {
+        let pairs = mirror_pairs(mesh, index, samples, &plane, options);
+        let Some((next, rms)) = fit_plane_to_pairs(&pairs, &plane) else {
+            break;
+        };
+        let turn = next.normal.dot(plane.normal).clamp(-1.0, 1.0).acos();
+        let shift = next.signed_distance(plane.point).abs();
+        fit = MirrorFit {
+            plane: next,
+            rms,
+            inlier_fraction: pairs.len() as f64 / samples.len() as f64,
+            iterations: iteration,
+        };
+        plane = next;
+        if turn < 1e-6 && shift < 1e-6 * options.max_distance {
+            break;
+        }
+    }
+    if fit.iterations == 0 {
+        return Err(Error::InvalidInput(
+            "mirror plane: no sample has a mirror image near the surface".into(),
+        ));
+    }
+    Ok(fit)
+}
+
+/// A sample, the closest surface point to its reflection, the surface normal there, and the
+/// distance between the two.
+#[derive(Clone, Copy, Debug)]
+struct Pair {
+    sample: Vec3,
+    matched: Vec3,
+    normal: Vec3,
+    distance: f64,
+}
+
+/// The kept pairs: those within the cut-off, the closest fraction `keep` of all samples.
+fn mirror_pairs(
+    mesh: &TriMesh,
+    index: &SurfaceIndex,
+    samples: &[Vec3],
+    plane: &Plane,
+    options: &MirrorOptions,
+) -> Vec<Pair> {
+    let mut pairs: Vec<Pair> = samples
+        .par_iter()
+        .filter_map(|&q| {
+            let hit = index.closest_point(mesh, plane.reflect(q))?;
+            let normal = mesh.face_normal(hit.face)?;
+            (hit.distance <= options.max_distance).then_some(Pair {
+                sample: q,
+                matched: hit.point,
+                normal,
+                distance: hit.distance,
+            })
+        })
+        .collect();
+    pairs.sort_by(|a, b| a.distance.total_cmp(&b.distance));
+    let keep = ((samples.len() as f64 * options.keep).ceil() as usize).min(pairs.len());
+    pairs.truncate(keep);
+    pairs
+}
+
+/// One Gauss–Newton step of point-to-plane mirror registration: the plane (normal `m`,
+/// offset `d`) minimising `Σ (n_s · (reflect(q) − s))²`, linearised about `current` (tilts of
+/// `m` along two tangent directions and a shift of `d`). Also returns the RMS point distance.
+fn fit_plane_to_pairs(pairs: &[Pair], current: &Plane) -> Option<(Plane, f64)> {
+    if pairs.len() < 3 {
+        return None;
+    }
+    let m = current.normal;
+    let d = current.point.dot(m);
+    let tangents = crate::curvature::Frame::from_normal(m);
+    let (e1, e2) = (tangents.e1, tangents.e2);
+    let mut ata = [[0.0; 3]; 3];
+    let mut atb = [0.0; 3];
+    for p in pairs {
+        let u = m.dot(p.sample) - d;
+        let reflected = p.sample - m * (2.0 * u);
+        let r = p.normal.dot(reflected - p.matched);
+        let nm = p.normal.dot(m);
+        let row = [
+            -2.0 * (e1.dot(p.sample) * nm + u * p.normal.dot(e1)),
+            -2.0 * (e2.dot(p.sample) * nm + u * p.normal.dot(e2)),
+            2.0 * nm,
+        ];
+        for i in 0..3 {
+            for j in 0..3 {
+                ata[i][j] += row[i] * row[j];
+            }
+            atb[i] -= row[i] * r;
+        }
+    }
+    let [alpha, beta, shift] = solve3(ata, atb)?;
+    let normal = (m + e1 * alpha + e2 * beta).normalized()?;
+    let offset = d + shift;
+    let rms =
+        (pairs.iter().map(|p| p.distance * p.distance).sum::<f64>() / pairs.len() as f64).sqrt();
+    Some((Plane::new(normal * offset, normal)?, rms))
+}
+
+/// Solves the symmetric positive semi-definite system `a x = b` through its eigen
+/// decomposition, ignoring directions with eigenvalues below 1e-12 of the largest.
+fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
+    let (values, vectors) = crate::math::symmetric_eigen3(a)?;
+    let largest = values[2];
+    if largest <= 0.0 {
+        return None;
+    }
+    let mut x = Vec3::ZERO;
+    let b = Vec3::new(b[0], b[1], b[2]);
+    for k in 0..3 {
+        if values[k] > 1e-12 * largest {
+            x += vectors[k] * (vectors[k].dot(b) / values[k]);
+        }
+    }
+    Some(x.to_array())
+}
