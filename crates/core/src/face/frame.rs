@@ -27,9 +27,9 @@ use crate::mesh::TriMesh;
 use crate::spatial::SurfaceIndex;
 
 /// Sample spacing, mm.
-const SPACING: f64 = 2.0;
+pub(crate) const SPACING: f64 = 2.0;
 /// Ball radius of the protrusion measure, mm.
-const PROTRUSION_RADIUS: f64 = 25.0;
+pub(crate) const PROTRUSION_RADIUS: f64 = 25.0;
 /// Nose-tip candidates are at least this far apart, mm.
 const CANDIDATE_SEPARATION: f64 = 30.0;
 /// Candidates examined.
@@ -280,4 +280,235 @@ fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
         }
     }
     Some(x.to_array())
+}
+
+/// The detected frame with the fitted mirror plane and a confidence in [0, 1].
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct FrameFit {
+    /// The face frame (origin at the nose tip).
+    pub frame: FaceFrame,
+    /// The mirror registration the frame's `left` axis comes from.
+    pub mirror: MirrorFit,
+    /// How clearly the nose tip stood out: its protrusion over the runner-up's, mapped to
+    /// [0, 1], times how well the face matches its mirror image.
+    pub confidence: f64,
+}
+
+/// Finds the face frame of a scan in millimetres (see the module docs for the method).
+/// `cloud` samples the surface every [`SPACING`] with ball queries of [`PROTRUSION_RADIUS`].
+pub(crate) fn detect_frame(
+    mesh: &TriMesh,
+    index: &SurfaceIndex,
+    cloud: &Cloud,
+) -> Result<FrameFit> {
+    let protrusion = protrusions(cloud);
+    let candidates = nose_candidates(cloud, &protrusion);
+    if candidates.is_empty() {
+        return Err(Error::InvalidInput(
+            "face: no protruding point like a nose tip found (is this a face, in the stated units?)"
+                .into(),
+        ));
+    }
+    let options = MirrorOptions::for_units(1.0);
+    let facing = facing_direction(mesh);
+    let mut best: Option<(f64, usize, MirrorFit)> = None;
+    for &c in &candidates {
+        let region = front_region(cloud, c, MIRROR_RADIUS);
+        let Some(fit) = best_mirror_about(mesh, index, cloud, c, &region, &options) else {
+            continue;
+        };
+        let score = protrusion[c] * (1.0 + facing.dot(cloud.normals[c])) / (1.0 + fit.rms);
+        if std::env::var("TRIMETRIC_DEBUG").is_ok() {
+            eprintln!(
+                "candidate {:?} protrusion {:.2} rms {:.3} score {:.3}",
+                cloud.points[c], protrusion[c], fit.rms, score
+            );
+        }
+        if best.as_ref().is_none_or(|b| score > b.0) {
+            best = Some((score, c, fit));
+        }
+    }
+    let (score, tip, mirror) = best.ok_or_else(|| {
+        Error::InvalidInput("face: no mirror-symmetric region around a nose-tip candidate".into())
+    })?;
+    let runner_up = candidates
+        .iter()
+        .filter(|&&c| c != tip)
+        .map(|&c| protrusion[c])
+        .fold(0.0, f64::max);
+    let frame = orient(cloud, cloud.points[tip], &mirror.plane)?;
+    let stands_out = 1.0 - runner_up / protrusion[tip].max(runner_up).max(1e-12);
+    let confidence = (stands_out.clamp(0.0, 1.0) * 0.5 + 0.5) / (1.0 + mirror.rms);
+    let _ = score;
+    Ok(FrameFit {
+        frame,
+        mirror,
+        confidence: confidence.clamp(0.0, 1.0),
+    })
+}
+
+/// The mean of the face normals weighted by area: nearly zero on a closed head, along the
+/// viewing direction on an open face scan (length up to 1), so that candidates facing the
+/// scanner are preferred only when the scan has a facing direction.
+fn facing_direction(mesh: &TriMesh) -> Vec3 {
+    let area = mesh.area();
+    if area <= 0.0 {
+        return Vec3::ZERO;
+    }
+    (0..mesh.face_count() as u32)
+        .map(|f| mesh.face_area_vector(f))
+        .filter(|a| a.is_finite())
+        .fold(Vec3::ZERO, |s, a| s + a)
+        * (1.0 / area)
+}
+
+/// Height of each sample along its normal above the centroid of the surface within
+/// [`PROTRUSION_RADIUS`]; 0 where the ball is one-sided (the scan's rim), since the centroid
+/// is then pulled inwards and the height means nothing.
+fn protrusions(cloud: &Cloud) -> Vec<f64> {
+    (0..cloud.len())
+        .into_par_iter()
+        .map(|i| {
+            let p = cloud.points[i];
+            let n = cloud.normals[i];
+            let Some(c) = cloud.centroid_within(p, PROTRUSION_RADIUS) else {
+                return 0.0;
+            };
+            let d = p - c;
+            let height = d.dot(n);
+            let tangential = (d - n * height).norm();
+            if tangential > 0.3 * PROTRUSION_RADIUS {
+                0.0
+            } else {
+                height
+            }
+        })
+        .collect()
+}
+
+/// The most protruding samples, at least [`CANDIDATE_SEPARATION`] apart, best first.
+fn nose_candidates(cloud: &Cloud, protrusion: &[f64]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..cloud.len()).filter(|&i| protrusion[i] > 0.0).collect();
+    order.sort_by(|&a, &b| protrusion[b].total_cmp(&protrusion[a]));
+    let mut chosen: Vec<usize> = Vec::new();
+    for i in order {
+        if chosen.len() == CANDIDATES {
+            break;
+        }
+        let p = cloud.points[i];
+        if chosen
+            .iter()
+            .all(|&c| cloud.points[c].distance(p) >= CANDIDATE_SEPARATION)
+        {
+            chosen.push(i);
+        }
+    }
+    chosen
+}
+
+/// Samples within `radius` of sample `c` whose normals face the same half-space as its normal
+/// (the face around a nose tip, not the back of the head).
+fn front_region(cloud: &Cloud, c: usize, radius: f64) -> Vec<Vec3> {
+    let (p, n) = (cloud.points[c], cloud.normals[c]);
+    cloud
+        .points
+        .iter()
+        .zip(&cloud.normals)
+        .filter(|(q, m)| q.distance(p) <= radius && m.dot(n) > 0.0)
+        .map(|(q, _)| *q)
+        .collect()
+}
+
+/// The best mirror plane through sample `c` containing the mean normal around it: each of
+/// [`PLANE_ANGLES`] rotations about that normal gets a few ICP steps on a quarter of the
+/// region (a sample a few millimetres off the midline, or a tilted normal, would otherwise
+/// favour a wrong plane), and the best is refined on the whole region.
+fn best_mirror_about(
+    mesh: &TriMesh,
+    index: &SurfaceIndex,
+    cloud: &Cloud,
+    c: usize,
+    region: &[Vec3],
+    options: &MirrorOptions,
+) -> Option<MirrorFit> {
+    if region.len() < 40 {
+        return None;
+    }
+    let p = cloud.points[c];
+    let n = mean_normal_near(cloud, p, 12.0)?;
+    let tangents = crate::curvature::Frame::from_normal(n);
+    let coarse: Vec<Vec3> = region.iter().step_by(4).copied().collect();
+    let short = MirrorOptions {
+        max_iterations: 4,
+        ..*options
+    };
+    let initial = (0..PLANE_ANGLES)
+        .filter_map(|k| {
+            let angle = std::f64::consts::PI * k as f64 / PLANE_ANGLES as f64;
+            let normal = tangents.e1 * angle.cos() + tangents.e2 * angle.sin();
+            let fit =
+                refine_mirror_plane_with(mesh, index, &coarse, Plane::new(p, normal)?, &short)
+                    .ok()?;
+            (fit.inlier_fraction >= 0.5 * options.keep).then_some(fit)
+        })
+        .min_by(|a, b| a.rms.total_cmp(&b.rms))?;
+    refine_mirror_plane_with(mesh, index, region, initial.plane, options).ok()
+}
+
+/// The normalised sum of the sample normals within `radius` of `p`.
+fn mean_normal_near(cloud: &Cloud, p: Vec3, radius: f64) -> Option<Vec3> {
+    let mut sum = Vec3::ZERO;
+    cloud.for_each_within(p, radius, |i| sum += cloud.normals[i] * cloud.weights[i]);
+    sum.normalized()
+}
+
+/// The frame at the nose tip `tip` from the mirror plane: forward is the mean normal of the
+/// face within 60 mm, in the plane; up is the in-plane direction along which the midline
+/// profile stays closest to the tip's height (the nasal dorsum, not the drop to the lip).
+fn orient(cloud: &Cloud, tip: Vec3, plane: &Plane) -> Result<FaceFrame> {
+    let m = plane.normal;
+    let tip = tip - m * plane.signed_distance(tip);
+    let tip_normal = cloud
+        .points
+        .iter()
+        .zip(&cloud.normals)
+        .filter(|(q, _)| q.distance(tip) <= 10.0)
+        .fold(Vec3::ZERO, |a, (_, n)| a + *n);
+    let mean_normal = cloud
+        .points
+        .iter()
+        .zip(cloud.normals.iter().zip(&cloud.weights))
+        .filter(|(q, (n, _))| q.distance(tip) <= 60.0 && n.dot(tip_normal) > 0.0)
+        .fold(Vec3::ZERO, |a, (_, (n, w))| a + *n * *w);
+    let forward = (mean_normal - m * mean_normal.dot(m))
+        .normalized()
+        .ok_or_else(|| Error::InvalidInput("face: no forward direction".into()))?;
+    let up = forward.cross(m);
+    let height = |sign: f64| {
+        let mut best = [f64::NEG_INFINITY; 4];
+        for q in &cloud.points {
+            let d = *q - tip;
+            if d.dot(m).abs() > 3.0 {
+                continue;
+            }
+            let y = sign * d.dot(up);
+            if (10.0..26.0).contains(&y) {
+                let bin = ((y - 10.0) / 4.0) as usize;
+                best[bin] = best[bin].max(d.dot(forward));
+            }
+        }
+        let found: Vec<f64> = best.into_iter().filter(|z| z.is_finite()).collect();
+        (!found.is_empty()).then(|| found.iter().sum::<f64>() / found.len() as f64)
+    };
+    let sign = match (height(1.0), height(-1.0)) {
+        (Some(a), Some(b)) if b > a => -1.0,
+        (None, Some(_)) => -1.0,
+        _ => 1.0,
+    };
+    Ok(FaceFrame {
+        origin: tip,
+        left: m * sign,
+        up: up * sign,
+        forward,
+    })
 }

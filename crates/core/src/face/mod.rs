@@ -3,13 +3,16 @@
 //!
 //! - [`plane`]: [`Plane`], mirror reflection.
 //! - [`frame`]: [`FaceFrame`] and mirror-plane registration ([`frame::refine_mirror_plane`]).
+//! - [`detect`]: automatic landmarks ([`detect_landmarks`]).
 //! - [`landmark`]: [`Landmark`], [`LandmarkSet`] and its JSON file format, [`Units`].
 
 mod cloud;
+pub mod detect;
 pub mod frame;
 pub mod landmark;
 pub mod plane;
 
+pub use detect::{detect_landmarks, DetectOptions, FaceAnalysis, LANDMARK_NAMES};
 pub use frame::{FaceFrame, MirrorFit};
 pub use landmark::{Landmark, LandmarkSet, Units};
 pub use plane::Plane;

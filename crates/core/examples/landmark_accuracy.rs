@@ -1,0 +1,73 @@
+//! Landmark errors of the automatic detector against the manual references in
+//! `crates/core/tests/data/landmarks/` on the face scans of `../shared/data/faces/`.
+//!
+//! `cargo run --release -p trimetric --example landmark_accuracy [stem ...]`
+
+use std::path::Path;
+use std::time::Instant;
+
+use trimetric::face::{detect_landmarks, DetectOptions, LandmarkSet, LANDMARK_NAMES};
+
+const FACES: [(&str, &str); 9] = [
+    ("facefuns_f26", "facefuns_f26.ply"),
+    ("facefuns_m46", "facefuns_m46.ply"),
+    ("stfaces_neutral", "stfaces_neutral.ply"),
+    ("stfaces_smile", "stfaces_smile.ply"),
+    (
+        "pymeshlab_face000_rangemap",
+        "pymeshlab_face000_rangemap.ply",
+    ),
+    ("igea", "igea.ply"),
+    ("nefertiti-lowres", "nefertiti-lowres.obj"),
+    ("laurana50k", "laurana50k.ply"),
+    ("demosthenes-low-res", "demosthenes-low-res.obj"),
+];
+
+fn main() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let only: Vec<String> = std::env::args().skip(1).collect();
+    let mut all = Vec::new();
+    for (stem, file) in FACES {
+        if !only.is_empty() && !only.iter().any(|o| o == stem) {
+            continue;
+        }
+        let reference =
+            LandmarkSet::load(&root.join(format!("tests/data/landmarks/{stem}.json"))).unwrap();
+        let mesh = trimetric::io::read(root.join("../../../shared/data/faces").join(file)).unwrap();
+        let start = Instant::now();
+        let options = DetectOptions {
+            units: reference.units,
+        };
+        let found = match detect_landmarks(&mesh, &options) {
+            Ok(f) => f,
+            Err(e) => {
+                println!("{stem}: {e}");
+                continue;
+            }
+        };
+        let mm = reference.units.millimetres();
+        print!("{stem} ({:.1} s):", start.elapsed().as_secs_f64());
+        let mut errors = Vec::new();
+        for name in LANDMARK_NAMES {
+            match (found.landmarks.position(name), reference.position(name)) {
+                (Some(a), Some(b)) => {
+                    let e = a.distance(b) * mm;
+                    errors.push(e);
+                    print!(" {name} {e:.1}");
+                }
+                (None, Some(_)) => print!(" {name} MISSING"),
+                (Some(_), None) => print!(" {name} (no ref)"),
+                (None, None) => {}
+            }
+        }
+        let mean = errors.iter().sum::<f64>() / errors.len().max(1) as f64;
+        println!(
+            "\n  mean {mean:.2} mm over {} warnings {:?}",
+            errors.len(),
+            found.warnings
+        );
+        all.extend(errors);
+    }
+    let mean = all.iter().sum::<f64>() / all.len().max(1) as f64;
+    println!("overall mean {mean:.2} mm over {}", all.len());
+}

@@ -1,0 +1,484 @@
+//! Automatic landmarks on a face scan.
+//!
+//! All lengths below are millimetres in the face frame ([`FaceFrame`]: x to the subject's
+//! left, y up, z forward, origin at the nose tip); a scan in other units is scaled first.
+//!
+//! - **Frame and mid-sagittal plane**: [`super::frame`] (protrusion, mirror ICP).
+//! - **Midline** (`prn n sn ls sto li pg gn`): read off the *profile*, the front-most
+//!   intersection of the surface with the mid-sagittal plane, in 0.5 mm steps of y. `prn` is
+//!   the most forward profile point within 12 mm of the tip; `n` the profile point deepest
+//!   behind the chord from `prn` to the glabella (most forward point 35–85 mm above); `sn` the
+//!   point deepest behind the chord from `prn` to the upper lip (most forward point 14–38 mm
+//!   below); `pg` the most forward point 20–55 mm below `sto`; `sto` the middle of the
+//!   mouth opening when the profile has a gap there, else the point deepest behind the chord
+//!   from the upper lip to `pg`; `ls` and `li` the points farthest in front of the chords
+//!   `sn`–`sto` and `sto`–`pg`; `gn` the point of the chin contour below `pg` farthest along
+//!   (down + forward)/√2, i.e. where the contour turns from facing forward to facing down.
+//! - **Bilateral** (searched on each side independently, in mirrored windows):
+//!   `en` the deepest point (least z) of the inner eye region 5–25 mm from the midline and
+//!   25 mm below to 5 mm above `n`; `ex` the most concave point (least mean curvature) of the
+//!   eye fissure region 18–40 mm lateral to `en`; `al` the most lateral point of the nasal
+//!   ala's side wall (normal facing sideways) between `sn` and 15 mm above; `sbal` the most
+//!   concave point (least minimal curvature) of the alar base between the midline side of
+//!   `al` and `sn`; `ch` the lateral end of the mouth opening when the mouth is open, else the
+//!   minimum of the maximal principal curvature k1 (the paper's criterion) beside `sto`.
+//!
+//! Curvatures are estimated with normal sections fitted by Euler's formula
+//! ([`crate::curvature::Method::SectionsFit`]) over a ball of 3 mm, on the face region only.
+//! A landmark whose search window holds no surface, or whose result lies on the scan's
+//! rim, is reported missing.
+
+use std::collections::BTreeMap;
+
+use crate::curvature::{self, Neighbourhood, SectionsFitOptions, VertexCurvature};
+use crate::error::{Error, Result};
+use crate::face::cloud::Cloud;
+use crate::face::frame::{detect_frame, FaceFrame, MirrorFit, PROTRUSION_RADIUS, SPACING};
+use crate::face::landmark::{Landmark, LandmarkSet, Units};
+use crate::math::Vec3;
+use crate::mesh::TriMesh;
+use crate::spatial::SurfaceIndex;
+
+/// The landmarks [`detect_landmarks`] looks for, in report order.
+pub const LANDMARK_NAMES: [&str; 18] = [
+    "prn", "sn", "n", "en_r", "en_l", "ex_r", "ex_l", "al_r", "al_l", "sbal_r", "sbal_l", "ch_r",
+    "ch_l", "ls", "li", "sto", "pg", "gn",
+];
+
+/// Profile bin width, mm.
+const PROFILE_STEP: f64 = 0.5;
+/// Profile range below and above the nose tip, mm.
+const PROFILE_RANGE: (f64, f64) = (-130.0, 110.0);
+/// Curvature ball radius, mm.
+const CURVATURE_RADIUS: f64 = 3.0;
+
+/// Options of [`detect_landmarks`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DetectOptions {
+    /// Units of the scan.
+    pub units: Units,
+}
+
+/// What [`detect_landmarks`] found.
+#[derive(Clone, Debug)]
+pub struct FaceAnalysis {
+    /// The landmarks (positions in the scan's own units and frame), the missing ones, and the
+    /// mid-sagittal plane.
+    pub landmarks: LandmarkSet,
+    /// The face frame, in the scan's units.
+    pub frame: FaceFrame,
+    /// The mirror registration (RMS in the scan's units).
+    pub mirror: MirrorFit,
+    /// Things the user should know (units that do not fit the face's size, ...).
+    pub warnings: Vec<String>,
+}
+
+/// Finds the face's frame, its mid-sagittal plane and the landmarks of [`LANDMARK_NAMES`] (see
+/// the module docs for how each is found).
+///
+/// Fails when the mesh has no faces or nothing like a nose tip stands out.
+pub fn detect_landmarks(mesh: &TriMesh, options: &DetectOptions) -> Result<FaceAnalysis> {
+    let mm = options.units.millimetres();
+    let scaled = TriMesh::new(
+        mesh.positions().iter().map(|&p| p * mm).collect(),
+        mesh.faces().to_vec(),
+    )?;
+    let warnings = unit_warnings(&scaled, options.units);
+    let index = SurfaceIndex::new(&scaled);
+    let cloud = Cloud::new(&scaled, SPACING, PROTRUSION_RADIUS);
+    if cloud.len() < 100 {
+        return Err(Error::InvalidInput(format!(
+            "face: the surface is too small for a face in {} ({} samples at {SPACING} mm)",
+            options.units.name(),
+            cloud.len()
+        )));
+    }
+    let fit = detect_frame(&scaled, &index, &cloud)?;
+    let face = Face::new(&scaled, fit.frame)?;
+    let found = face.landmarks();
+    let mut set = LandmarkSet {
+        units: options.units,
+        landmarks: BTreeMap::new(),
+        missing: Vec::new(),
+        symmetry_plane: None,
+    };
+    for name in LANDMARK_NAMES {
+        match found.get(name) {
+            Some(&(local, confidence)) => {
+                let point = fit.frame.to_world(local);
+                let hit = index.closest_point(&scaled, point);
+                let position = hit.map_or(point, |h| h.point);
+                let vertex = index.nearest_vertex(&scaled, position).unwrap_or(0);
+                set.landmarks.insert(
+                    name.to_string(),
+                    Landmark {
+                        position: position * (1.0 / mm),
+                        vertex,
+                        confidence: (confidence * fit.confidence).clamp(0.0, 1.0),
+                    },
+                );
+            }
+            None => set.missing.push(name.to_string()),
+        }
+    }
+    let frame = scale_frame(fit.frame, 1.0 / mm);
+    set.symmetry_plane = Some(frame.plane());
+    let mut mirror = fit.mirror;
+    mirror.plane = frame.plane();
+    mirror.rms /= mm;
+    Ok(FaceAnalysis {
+        landmarks: set,
+        frame,
+        mirror,
+        warnings,
+    })
+}
+
+fn scale_frame(frame: FaceFrame, factor: f64) -> FaceFrame {
+    FaceFrame {
+        origin: frame.origin * factor,
+        ..frame
+    }
+}
+
+/// A warning when the scan's size in millimetres does not fit a face or head (bounding-box
+/// diagonal outside 80–2500 mm), naming the units that would fit.
+fn unit_warnings(mesh_mm: &TriMesh, units: Units) -> Vec<String> {
+    let Some(diagonal) = mesh_mm.bounding_box().map(|b| b.diagonal()) else {
+        return Vec::new();
+    };
+    if (80.0..=2500.0).contains(&diagonal) {
+        return Vec::new();
+    }
+    let raw = diagonal / units.millimetres();
+    let fits = [Units::Mm, Units::Cm, Units::M]
+        .into_iter()
+        .find(|u| (80.0..=2500.0).contains(&(raw * u.millimetres())));
+    vec![format!(
+        "the scan's bounding box is {diagonal:.3} mm across in the stated units ({}), which does \
+         not fit a face{}",
+        units.name(),
+        fits.map_or(String::new(), |u| format!("; --units {} would", u.name()))
+    )]
+}
+
+/// A point of the midline profile: frame coordinates.
+type ProfilePoint = Vec3;
+
+/// The scan in the face frame: local coordinates, normals and curvatures of the face region,
+/// the midline profile, the rim.
+struct Face {
+    local: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    curvature: Vec<Option<VertexCurvature>>,
+    rim: Vec<bool>,
+    in_region: Vec<bool>,
+    profile: Vec<Option<ProfilePoint>>,
+}
+
+impl Face {
+    fn new(mesh: &TriMesh, frame: FaceFrame) -> Result<Face> {
+        let local: Vec<Vec3> = mesh
+            .positions()
+            .iter()
+            .map(|&p| frame.to_local(p))
+            .collect();
+        let conn = mesh.connectivity();
+        let in_region: Vec<bool> = local
+            .iter()
+            .enumerate()
+            .map(|(v, l)| {
+                !conn.is_unused_vertex(v as u32)
+                    && l.x.abs() < 85.0
+                    && (PROFILE_RANGE.0..PROFILE_RANGE.1).contains(&l.y)
+                    && l.z > -90.0
+            })
+            .collect();
+        let region: Vec<u32> = (0..mesh.vertex_count() as u32)
+            .filter(|&v| in_region[v as usize])
+            .collect();
+        let (part, originals) = mesh.submesh(&region)?;
+        let method = curvature::Method::SectionsFit(SectionsFitOptions {
+            neighbourhood: Some(Neighbourhood::Radius(CURVATURE_RADIUS)),
+            ..SectionsFitOptions::default()
+        });
+        let field = curvature::estimate(&part, &method)?;
+        let mut curvature = vec![None; mesh.vertex_count()];
+        for (k, &v) in originals.iter().enumerate() {
+            curvature[v as usize] = field.values[k];
+        }
+        let normals = mesh
+            .vertex_normals(crate::geometry::NormalWeighting::Area)
+            .into_iter()
+            .map(|n| Vec3::new(n.dot(frame.left), n.dot(frame.up), n.dot(frame.forward)))
+            .collect();
+        let rim = (0..mesh.vertex_count() as u32)
+            .map(|v| conn.is_boundary_vertex(v))
+            .collect();
+        let profile = midline_profile(mesh, &local);
+        Ok(Face {
+            local,
+            normals,
+            curvature,
+            rim,
+            in_region,
+            profile,
+        })
+    }
+
+    /// Every landmark found, with its frame position and a confidence.
+    fn landmarks(&self) -> BTreeMap<&'static str, (Vec3, f64)> {
+        let mut found = BTreeMap::new();
+        let midline = self.midline();
+        for (name, point) in &midline {
+            found.insert(*name, (*point, 0.9));
+        }
+        let at = |name: &str| midline.get(name).copied();
+        for (side, sign) in [("r", -1.0), ("l", 1.0)] {
+            let named = |base: &str| -> &'static str {
+                LANDMARK_NAMES
+                    .iter()
+                    .find(|n| **n == format!("{base}_{side}"))
+                    .copied()
+                    .unwrap_or("")
+            };
+            if let Some(n) = at("n") {
+                if let Some(en) = self.endocanthion(n, sign) {
+                    found.insert(named("en"), (self.local[en], 0.7));
+                    if let Some(ex) = self.exocanthion(self.local[en], sign) {
+                        found.insert(named("ex"), (self.local[ex], 0.6));
+                    }
+                }
+            }
+            if let Some(sn) = at("sn") {
+                if let Some(al) = self.alare(sn, sign) {
+                    found.insert(named("al"), (self.local[al], 0.8));
+                    if let Some(sbal) = self.subalare(sn, self.local[al], sign) {
+                        found.insert(named("sbal"), (self.local[sbal], 0.6));
+                    }
+                }
+            }
+            if let Some(sto) = at("sto") {
+                if let Some(ch) = self.cheilion(sto, sign) {
+                    found.insert(named("ch"), (ch, 0.8));
+                }
+            }
+        }
+        found
+    }
+
+    /// The midline landmarks from the profile.
+    fn midline(&self) -> BTreeMap<&'static str, Vec3> {
+        let mut out = BTreeMap::new();
+        let Some(prn) = self.profile_max(-12.0, 12.0, |p| p.z) else {
+            return out;
+        };
+        out.insert("prn", prn);
+        if let Some(glabella) = self.profile_max(prn.y + 35.0, prn.y + 85.0, |p| p.z) {
+            if let Some(n) = self.deepest_behind(prn, glabella) {
+                out.insert("n", n);
+            }
+        }
+        let Some(upper_lip) = self.profile_max(prn.y - 38.0, prn.y - 14.0, |p| p.z) else {
+            return out;
+        };
+        let Some(sn) = self.deepest_behind(prn, upper_lip) else {
+            return out;
+        };
+        out.insert("sn", sn);
+        let chin = self.profile_max(sn.y - 75.0, sn.y - 35.0, |p| p.z);
+        let sto = self
+            .profile_gap(sn.y - 30.0, sn.y - 8.0)
+            .or_else(|| chin.and_then(|c| self.deepest_behind(upper_lip, c)));
+        let Some(sto) = sto else {
+            return out;
+        };
+        out.insert("sto", sto);
+        if let Some(ls) = self
+            .deepest_behind(sto, sn)
+            .and_then(|_| self.farthest_front(sn, sto))
+        {
+            out.insert("ls", ls);
+        }
+        let Some(pg) = self.profile_max(sto.y - 55.0, sto.y - 20.0, |p| p.z) else {
+            return out;
+        };
+        if !self.profile_end_near(pg.y) {
+            out.insert("pg", pg);
+        }
+        if let Some(li) = self.farthest_front(sto, pg) {
+            out.insert("li", li);
+        }
+        if let Some(gn) = self.profile_max(pg.y - 30.0, pg.y, |p| p.z - p.y) {
+            if !self.profile_end_near(gn.y) {
+                out.insert("gn", gn);
+            }
+        }
+        out
+    }
+
+    fn profile_point(&self, y: f64) -> Option<ProfilePoint> {
+        let k = ((y - PROFILE_RANGE.0) / PROFILE_STEP).floor();
+        (k >= 0.0).then(|| self.profile.get(k as usize).copied().flatten())?
+    }
+
+    /// Profile points with `lo ≤ y ≤ hi`.
+    fn profile_between(&self, lo: f64, hi: f64) -> impl Iterator<Item = ProfilePoint> + '_ {
+        let (lo, hi) = (lo.min(hi), lo.max(hi));
+        self.profile
+            .iter()
+            .flatten()
+            .copied()
+            .filter(move |p| p.y >= lo && p.y <= hi)
+    }
+
+    fn profile_max(&self, lo: f64, hi: f64, key: impl Fn(&ProfilePoint) -> f64) -> Option<Vec3> {
+        self.profile_between(lo, hi)
+            .max_by(|a, b| key(a).total_cmp(&key(b)))
+    }
+
+    /// The profile point between `a` and `b` farthest behind (−z side of) their chord.
+    fn deepest_behind(&self, a: Vec3, b: Vec3) -> Option<Vec3> {
+        self.chord_extreme(a, b, -1.0)
+    }
+
+    /// The profile point between `a` and `b` farthest in front of their chord.
+    fn farthest_front(&self, a: Vec3, b: Vec3) -> Option<Vec3> {
+        self.chord_extreme(a, b, 1.0)
+    }
+
+    fn chord_extreme(&self, a: Vec3, b: Vec3, sign: f64) -> Option<Vec3> {
+        let (dy, dz) = (b.y - a.y, b.z - a.z);
+        let length = dy.hypot(dz);
+        if length < 1.0 {
+            return None;
+        }
+        // Signed distance in front of the chord (towards +z when the chord runs along y).
+        let offset = |p: &Vec3| ((p.z - a.z) * dy - (p.y - a.y) * dz) / length * dy.signum();
+        let margin = PROFILE_STEP * 2.0;
+        self.profile_between(a.y.min(b.y) + margin, a.y.max(b.y) - margin)
+            .max_by(|p, q| (sign * offset(p)).total_cmp(&(sign * offset(q))))
+    }
+
+    /// The middle of the longest run of empty profile bins between `lo` and `hi` (an open
+    /// mouth), if one of 0.5–25 mm with profile on both sides exists.
+    fn profile_gap(&self, lo: f64, hi: f64) -> Option<Vec3> {
+        let mut best: Option<(f64, Vec3)> = None;
+        let mut last: Option<Vec3> = None;
+        let mut y = lo;
+        while y <= hi {
+            if let Some(p) = self.profile_point(y) {
+                if let Some(q) = last {
+                    let gap = p.y - q.y;
+                    if gap > 1.5 * PROFILE_STEP && gap <= 25.0 && best.is_none_or(|b| gap > b.0) {
+                        best = Some((gap, (p + q) * 0.5));
+                    }
+                }
+                last = Some(p);
+            }
+            y += PROFILE_STEP;
+        }
+        best.map(|b| b.1)
+    }
+
+    /// Whether the profile ends (no surface) within 2 mm below `y`: a point there may be the
+    /// scan's edge rather than the landmark.
+    fn profile_end_near(&self, y: f64) -> bool {
+        (1..=4).all(|k| self.profile_point(y - k as f64 * PROFILE_STEP).is_none())
+    }
+
+    /// Face-region vertices inside a window, not on the rim.
+    fn window<'a>(&'a self, keep: impl Fn(&Vec3) -> bool + 'a) -> impl Iterator<Item = usize> + 'a {
+        (0..self.local.len())
+            .filter(move |&v| self.in_region[v] && !self.rim[v] && keep(&self.local[v]))
+    }
+
+    fn endocanthion(&self, n: Vec3, sign: f64) -> Option<usize> {
+        self.window(|p| {
+            let x = p.x * sign;
+            (5.0..25.0).contains(&x) && (n.y - 25.0..n.y + 5.0).contains(&p.y) && p.z > n.z - 30.0
+        })
+        .min_by(|&a, &b| self.local[a].z.total_cmp(&self.local[b].z))
+    }
+
+    fn exocanthion(&self, en: Vec3, sign: f64) -> Option<usize> {
+        let mean = |v: usize| self.curvature[v].map_or(f64::INFINITY, |c| c.mean());
+        self.window(|p| {
+            let dx = (p.x - en.x) * sign;
+            (18.0..40.0).contains(&dx) && (en.y - 8.0..en.y + 12.0).contains(&p.y)
+        })
+        .min_by(|&a, &b| mean(a).total_cmp(&mean(b)))
+    }
+
+    fn alare(&self, sn: Vec3, sign: f64) -> Option<usize> {
+        self.window(|p| {
+            let x = p.x * sign;
+            (6.0..30.0).contains(&x) && (sn.y..sn.y + 15.0).contains(&p.y) && p.z > sn.z - 20.0
+        })
+        .filter(|&v| self.normals[v].x * sign > 0.7)
+        .max_by(|&a, &b| (self.local[a].x * sign).total_cmp(&(self.local[b].x * sign)))
+    }
+
+    fn subalare(&self, sn: Vec3, al: Vec3, sign: f64) -> Option<usize> {
+        let k2 = |v: usize| self.curvature[v].map_or(f64::INFINITY, |c| c.k2);
+        let reach = al.x * sign;
+        self.window(|p| {
+            let x = p.x * sign;
+            (0.35 * reach..reach).contains(&x) && (sn.y - 4.0..al.y).contains(&p.y)
+        })
+        .min_by(|&a, &b| k2(a).total_cmp(&k2(b)))
+    }
+
+    fn cheilion(&self, sto: Vec3, sign: f64) -> Option<Vec3> {
+        let near_mouth = |p: &Vec3| {
+            let x = p.x * sign;
+            (12.0..40.0).contains(&x) && (sto.y - 12.0..sto.y + 10.0).contains(&p.y)
+        };
+        let opening = (0..self.local.len())
+            .filter(|&v| self.in_region[v] && self.rim[v] && near_mouth(&self.local[v]))
+            .filter(|&v| self.local[v].z > sto.z - 25.0)
+            .max_by(|&a, &b| (self.local[a].x * sign).total_cmp(&(self.local[b].x * sign)));
+        if let Some(v) = opening {
+            return Some(self.local[v]);
+        }
+        let k1 = |v: usize| self.curvature[v].map_or(f64::INFINITY, |c| c.k1);
+        self.window(near_mouth)
+            .min_by(|&a, &b| k1(a).total_cmp(&k1(b)))
+            .map(|v| self.local[v])
+    }
+}
+
+/// The front-most intersection of the surface with the plane x = 0 in each 0.5 mm bin of y.
+fn midline_profile(mesh: &TriMesh, local: &[Vec3]) -> Vec<Option<ProfilePoint>> {
+    let bins = ((PROFILE_RANGE.1 - PROFILE_RANGE.0) / PROFILE_STEP) as usize;
+    let mut profile: Vec<Option<ProfilePoint>> = vec![None; bins];
+    let conn = mesh.connectivity();
+    for e in 0..conn.edge_count() as u32 {
+        let [a, b] = conn.edge_vertices(e);
+        let (p, q) = (local[a as usize], local[b as usize]);
+        if (p.x > 0.0) == (q.x > 0.0) || p.x == q.x {
+            continue;
+        }
+        let point = p.lerp(q, p.x / (p.x - q.x));
+        let k = ((point.y - PROFILE_RANGE.0) / PROFILE_STEP).floor();
+        if k < 0.0 || k as usize >= bins || point.z < -90.0 {
+            continue;
+        }
+        let slot = &mut profile[k as usize];
+        if slot.is_none_or(|s| point.z > s.z) {
+            *slot = Some(point);
+        }
+    }
+    profile
+}
+
+/// The plane's reflection of a landmark set's name: `_r` ↔ `_l`.
+pub fn mirrored_name(name: &str) -> String {
+    if let Some(base) = name.strip_suffix("_r") {
+        format!("{base}_l")
+    } else if let Some(base) = name.strip_suffix("_l") {
+        format!("{base}_r")
+    } else {
+        name.to_string()
+    }
+}
