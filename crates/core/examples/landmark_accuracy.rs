@@ -25,6 +25,7 @@ const FACES: [(&str, &str); 9] = [
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let verbose = std::env::var("VERBOSE").is_ok();
     let only: Vec<String> = std::env::args().skip(1).collect();
     let mut all = Vec::new();
     for (stem, file) in FACES {
@@ -53,7 +54,13 @@ fn main() {
                 (Some(a), Some(b)) => {
                     let e = a.distance(b) * mm;
                     errors.push(e);
-                    print!(" {name} {e:.1}");
+                    if verbose {
+                        let d = found.frame.to_local(a) - found.frame.to_local(b);
+                        let r = found.frame.to_local(b) * mm;
+                        print!("\n    {name:7} {e:5.1}  d(left,up,fwd) = {:6.1} {:6.1} {:6.1}   ref {:6.1} {:6.1} {:6.1}", d.x * mm, d.y * mm, d.z * mm, r.x, r.y, r.z);
+                    } else {
+                        print!(" {name} {e:.1}");
+                    }
                 }
                 (None, Some(_)) => print!(" {name} MISSING"),
                 (Some(_), None) => print!(" {name} (no ref)"),

@@ -275,7 +275,7 @@ impl Face {
         };
         out.insert("prn", prn);
         if let Some(glabella) = self.profile_max(prn.y + 35.0, prn.y + 85.0, |p| p.z) {
-            if let Some(n) = self.deepest_behind(prn, glabella) {
+            if let Some(n) = self.profile_max(prn.y + 20.0, glabella.y, |p| -p.z) {
                 out.insert("n", n);
             }
         }
@@ -286,28 +286,22 @@ impl Face {
             return out;
         };
         out.insert("sn", sn);
-        let chin = self.profile_max(sn.y - 75.0, sn.y - 35.0, |p| p.z);
-        let sto = self
-            .profile_gap(sn.y - 30.0, sn.y - 8.0)
-            .or_else(|| chin.and_then(|c| self.deepest_behind(upper_lip, c)));
-        let Some(sto) = sto else {
-            return out;
-        };
-        out.insert("sto", sto);
-        if let Some(ls) = self
-            .deepest_behind(sto, sn)
-            .and_then(|_| self.farthest_front(sn, sto))
-        {
-            out.insert("ls", ls);
-        }
-        let Some(pg) = self.profile_max(sto.y - 55.0, sto.y - 20.0, |p| p.z) else {
+        let Some(pg) = self.profile_max(sn.y - 75.0, sn.y - 35.0, |p| p.z) else {
             return out;
         };
         if !self.profile_end_near(pg.y) {
             out.insert("pg", pg);
         }
-        if let Some(li) = self.farthest_front(sto, pg) {
-            out.insert("li", li);
+        let Some(ls) = self.farthest_front_within(sn, pg, sn.y - 18.0, sn.y - 4.0) else {
+            return out;
+        };
+        out.insert("ls", ls);
+        let Some(li) = self.farthest_front_within(ls, pg, ls.y - 25.0, ls.y - 6.0) else {
+            return out;
+        };
+        out.insert("li", li);
+        if let Some(sto) = self.stomion(ls, li) {
+            out.insert("sto", sto);
         }
         if let Some(gn) = self.profile_max(pg.y - 30.0, pg.y, |p| p.z - p.y) {
             if !self.profile_end_near(gn.y) {
@@ -347,38 +341,37 @@ impl Face {
         self.chord_extreme(a, b, 1.0)
     }
 
+    /// The profile point with `lo ≤ y ≤ hi` farthest in front of the chord from `a` to `b`.
+    fn farthest_front_within(&self, a: Vec3, b: Vec3, lo: f64, hi: f64) -> Option<Vec3> {
+        let offset = chord_offset(a, b)?;
+        self.profile_between(lo, hi)
+            .max_by(|p, q| offset(p).total_cmp(&offset(q)))
+    }
+
     fn chord_extreme(&self, a: Vec3, b: Vec3, sign: f64) -> Option<Vec3> {
-        let (dy, dz) = (b.y - a.y, b.z - a.z);
-        let length = dy.hypot(dz);
-        if length < 1.0 {
-            return None;
-        }
-        // Signed distance in front of the chord (towards +z when the chord runs along y).
-        let offset = |p: &Vec3| ((p.z - a.z) * dy - (p.y - a.y) * dz) / length * dy.signum();
+        let offset = chord_offset(a, b)?;
         let margin = PROFILE_STEP * 2.0;
         self.profile_between(a.y.min(b.y) + margin, a.y.max(b.y) - margin)
             .max_by(|p, q| (sign * offset(p)).total_cmp(&(sign * offset(q))))
     }
 
-    /// The middle of the longest run of empty profile bins between `lo` and `hi` (an open
-    /// mouth), if one of 0.5–25 mm with profile on both sides exists.
-    fn profile_gap(&self, lo: f64, hi: f64) -> Option<Vec3> {
-        let mut best: Option<(f64, Vec3)> = None;
-        let mut last: Option<Vec3> = None;
-        let mut y = lo;
-        while y <= hi {
-            if let Some(p) = self.profile_point(y) {
-                if let Some(q) = last {
-                    let gap = p.y - q.y;
-                    if gap > 1.5 * PROFILE_STEP && gap <= 25.0 && best.is_none_or(|b| gap > b.0) {
-                        best = Some((gap, (p + q) * 0.5));
-                    }
-                }
-                last = Some(p);
-            }
-            y += PROFILE_STEP;
+    /// The middle of the mouth opening (the rim vertices within 4 mm of the midline between
+    /// the lips) when the mouth is open; else the midline vertex between the lips that is
+    /// most concave across them (least minimal curvature), the closure line.
+    fn stomion(&self, ls: Vec3, li: Vec3) -> Option<Vec3> {
+        let between = |p: &Vec3| p.x.abs() < 4.0 && p.y > li.y && p.y < ls.y;
+        let rim: Vec<Vec3> = (0..self.local.len())
+            .filter(|&v| self.in_region[v] && self.rim[v] && between(&self.local[v]))
+            .map(|v| self.local[v])
+            .collect();
+        if !rim.is_empty() {
+            let sum = rim.iter().fold(Vec3::ZERO, |a, &p| a + p);
+            return Some(sum * (1.0 / rim.len() as f64));
         }
-        best.map(|b| b.1)
+        let k2 = |v: usize| self.curvature[v].map_or(f64::INFINITY, |c| c.k2);
+        self.window(|p| p.x.abs() < 2.0 && p.y > li.y + 1.0 && p.y < ls.y - 1.0)
+            .min_by(|&a, &b| k2(a).total_cmp(&k2(b)))
+            .map(|v| self.local[v])
     }
 
     /// Whether the profile ends (no surface) within 2 mm below `y`: a point there may be the
@@ -394,11 +387,12 @@ impl Face {
     }
 
     fn endocanthion(&self, n: Vec3, sign: f64) -> Option<usize> {
+        let mean = |v: usize| self.curvature[v].map_or(f64::INFINITY, |c| c.mean());
         self.window(|p| {
             let x = p.x * sign;
-            (5.0..25.0).contains(&x) && (n.y - 25.0..n.y + 5.0).contains(&p.y) && p.z > n.z - 30.0
+            (8.0..26.0).contains(&x) && (n.y - 16.0..n.y + 2.0).contains(&p.y) && p.z > n.z - 30.0
         })
-        .min_by(|&a, &b| self.local[a].z.total_cmp(&self.local[b].z))
+        .min_by(|&a, &b| mean(a).total_cmp(&mean(b)))
     }
 
     fn exocanthion(&self, en: Vec3, sign: f64) -> Option<usize> {
@@ -411,12 +405,20 @@ impl Face {
     }
 
     fn alare(&self, sn: Vec3, sign: f64) -> Option<usize> {
-        self.window(|p| {
-            let x = p.x * sign;
-            (6.0..30.0).contains(&x) && (sn.y..sn.y + 15.0).contains(&p.y) && p.z > sn.z - 20.0
-        })
-        .filter(|&v| self.normals[v].x * sign > 0.7)
-        .max_by(|&a, &b| (self.local[a].x * sign).total_cmp(&(self.local[b].x * sign)))
+        let wall = self
+            .window(|p| {
+                let x = p.x * sign;
+                (6.0..30.0).contains(&x) && (sn.y..sn.y + 15.0).contains(&p.y) && p.z > sn.z - 20.0
+            })
+            .filter(|&v| self.normals[v].x * sign > 0.7)
+            .collect::<Vec<usize>>();
+        let reach = wall
+            .iter()
+            .map(|&v| self.local[v].x * sign)
+            .fold(f64::NEG_INFINITY, f64::max);
+        wall.into_iter()
+            .filter(|&v| self.local[v].x * sign >= reach - 1.0)
+            .max_by(|&a, &b| self.local[a].z.total_cmp(&self.local[b].z))
     }
 
     fn subalare(&self, sn: Vec3, al: Vec3, sign: f64) -> Option<usize> {
@@ -424,7 +426,7 @@ impl Face {
         let reach = al.x * sign;
         self.window(|p| {
             let x = p.x * sign;
-            (0.35 * reach..reach).contains(&x) && (sn.y - 4.0..al.y).contains(&p.y)
+            (0.7 * reach..reach + 1.0).contains(&x) && (sn.y - 3.0..al.y).contains(&p.y)
         })
         .min_by(|&a, &b| k2(a).total_cmp(&k2(b)))
     }
@@ -442,10 +444,26 @@ impl Face {
             return Some(self.local[v]);
         }
         let k1 = |v: usize| self.curvature[v].map_or(f64::INFINITY, |c| c.k1);
-        self.window(near_mouth)
-            .min_by(|&a, &b| k1(a).total_cmp(&k1(b)))
+        let window: Vec<usize> = self.window(near_mouth).collect();
+        let deepest = window.iter().map(|&v| k1(v)).fold(f64::INFINITY, f64::min);
+        if deepest >= 0.0 {
+            return None;
+        }
+        window
+            .into_iter()
+            .filter(|&v| k1(v) <= 0.5 * deepest)
+            .max_by(|&a, &b| (self.local[a].x * sign).total_cmp(&(self.local[b].x * sign)))
             .map(|v| self.local[v])
     }
+}
+
+/// Signed distance of a profile point in front of (+z side of) the line through `a` and `b`
+/// in the (y, z) plane; `None` if the two are closer than 1 mm.
+fn chord_offset(a: Vec3, b: Vec3) -> Option<impl Fn(&Vec3) -> f64> {
+    let (dy, dz) = (b.y - a.y, b.z - a.z);
+    let length = dy.hypot(dz);
+    (length >= 1.0)
+        .then(|| move |p: &Vec3| ((p.z - a.z) * dy - (p.y - a.y) * dz) / length * dy.signum())
 }
 
 /// The front-most intersection of the surface with the plane x = 0 in each 0.5 mm bin of y.

@@ -318,17 +318,11 @@ pub(crate) fn detect_frame(
             continue;
         };
         let score = protrusion[c] * (1.0 + facing.dot(cloud.normals[c])) / (1.0 + fit.rms);
-        if std::env::var("TRIMETRIC_DEBUG").is_ok() {
-            eprintln!(
-                "candidate {:?} protrusion {:.2} rms {:.3} score {:.3}",
-                cloud.points[c], protrusion[c], fit.rms, score
-            );
-        }
         if best.as_ref().is_none_or(|b| score > b.0) {
             best = Some((score, c, fit));
         }
     }
-    let (score, tip, mirror) = best.ok_or_else(|| {
+    let (_, tip, mirror) = best.ok_or_else(|| {
         Error::InvalidInput("face: no mirror-symmetric region around a nose-tip candidate".into())
     })?;
     let runner_up = candidates
@@ -339,7 +333,6 @@ pub(crate) fn detect_frame(
     let frame = orient(cloud, cloud.points[tip], &mirror.plane)?;
     let stands_out = 1.0 - runner_up / protrusion[tip].max(runner_up).max(1e-12);
     let confidence = (stands_out.clamp(0.0, 1.0) * 0.5 + 0.5) / (1.0 + mirror.rms);
-    let _ = score;
     Ok(FrameFit {
         frame,
         mirror,
