@@ -35,8 +35,49 @@ pub enum Command {
     /// per vertex.
     #[command(visible_alias = "classify")]
     Curvature(CurvatureArgs),
+    /// Automatic face landmarks (Farkas names), the face frame and mid-sagittal plane.
+    Landmarks(LandmarksArgs),
     /// Kriging (DACE) surrogate models: fit, predict, and compact surface-region models.
     Krige(KrigeArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct LandmarksArgs {
+    /// Mesh file (a face scan).
+    pub mesh: PathBuf,
+    /// Length unit of the scan.
+    #[arg(long, value_enum, default_value_t = UnitsArg::Mm)]
+    pub units: UnitsArg,
+    /// Write the landmarks as JSON
+    /// (`{"units", "landmarks": {name: {"position", "vertex", "confidence"}}, "missing",
+    /// "symmetry_plane"}`).
+    #[arg(short = 'o', long = "output")]
+    pub output: Option<PathBuf>,
+    /// Print the landmark file (plus `frame`, `mirror_rms`, `warnings`, `seconds`) as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Length unit of a scan.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum UnitsArg {
+    /// Millimetres.
+    Mm,
+    /// Centimetres.
+    Cm,
+    /// Metres.
+    M,
+}
+
+impl UnitsArg {
+    /// The library's unit.
+    pub fn units(self) -> trimetric::face::Units {
+        match self {
+            UnitsArg::Mm => trimetric::face::Units::Mm,
+            UnitsArg::Cm => trimetric::face::Units::Cm,
+            UnitsArg::M => trimetric::face::Units::M,
+        }
+    }
 }
 
 #[derive(Debug, Args)]

@@ -333,12 +333,10 @@ impl Face {
 
     /// The profile point between `a` and `b` farthest behind (−z side of) their chord.
     fn deepest_behind(&self, a: Vec3, b: Vec3) -> Option<Vec3> {
-        self.chord_extreme(a, b, -1.0)
-    }
-
-    /// The profile point between `a` and `b` farthest in front of their chord.
-    fn farthest_front(&self, a: Vec3, b: Vec3) -> Option<Vec3> {
-        self.chord_extreme(a, b, 1.0)
+        let offset = chord_offset(a, b)?;
+        let margin = PROFILE_STEP * 2.0;
+        self.profile_between(a.y.min(b.y) + margin, a.y.max(b.y) - margin)
+            .min_by(|p, q| offset(p).total_cmp(&offset(q)))
     }
 
     /// The profile point with `lo ≤ y ≤ hi` farthest in front of the chord from `a` to `b`.
@@ -346,13 +344,6 @@ impl Face {
         let offset = chord_offset(a, b)?;
         self.profile_between(lo, hi)
             .max_by(|p, q| offset(p).total_cmp(&offset(q)))
-    }
-
-    fn chord_extreme(&self, a: Vec3, b: Vec3, sign: f64) -> Option<Vec3> {
-        let offset = chord_offset(a, b)?;
-        let margin = PROFILE_STEP * 2.0;
-        self.profile_between(a.y.min(b.y) + margin, a.y.max(b.y) - margin)
-            .max_by(|p, q| (sign * offset(p)).total_cmp(&(sign * offset(q))))
     }
 
     /// The middle of the mouth opening (the rim vertices within 4 mm of the midline between

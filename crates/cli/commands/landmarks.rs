@@ -1,0 +1,106 @@
+//! `trimetric landmarks`: automatic face landmarks, frame and mid-sagittal plane.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::Result;
+use serde_json::json;
+use trimetric::face::{self, DetectOptions, FaceAnalysis, LandmarkSet, Units, LANDMARK_NAMES};
+use trimetric::spatial::SurfaceIndex;
+use trimetric::{io, TriMesh};
+
+use crate::cli::LandmarksArgs;
+use crate::output;
+use crate::progress::Steps;
+
+pub fn run(args: LandmarksArgs, mut steps: Steps) -> Result<()> {
+    if let Some(out) = &args.output {
+        io::atomic::refuse_overwrite(out, &[&args.mesh])?;
+    }
+    let (mesh, _, _) = super::read(&args.mesh, &mut steps)?;
+    let started = Instant::now();
+    let analysis = detect(&mesh, args.units.units(), &mut steps)?;
+    let seconds = started.elapsed().as_secs_f64();
+    if let Some(out) = &args.output {
+        steps
+            .run(&format!("writing {}", out.display()), || {
+                analysis.landmarks.save(out)
+            })
+            .0?;
+    }
+    drop(steps);
+    warn(&analysis.warnings);
+    if args.json {
+        let mut value = serde_json::to_value(&analysis.landmarks)?;
+        value["frame"] = serde_json::to_value(analysis.frame)?;
+        value["mirror_rms"] = json!(analysis.mirror.rms);
+        value["warnings"] = json!(analysis.warnings);
+        value["seconds"] = json!(seconds);
+        return output::print_json(&value);
+    }
+    output::print(&text(&analysis, seconds)?)
+}
+
+/// Detects the landmarks as one progress step.
+pub fn detect(mesh: &TriMesh, units: Units, steps: &mut Steps) -> Result<FaceAnalysis> {
+    let options = DetectOptions { units };
+    Ok(steps
+        .run("finding the face frame and landmarks", || {
+            face::detect_landmarks(mesh, &options)
+        })
+        .0?)
+}
+
+/// The landmarks from `file` (snapped to the surface) when given, else detected.
+pub fn landmarks_for(
+    mesh: &TriMesh,
+    file: Option<&Path>,
+    units: Units,
+    steps: &mut Steps,
+) -> Result<LandmarkSet> {
+    let Some(path) = file else {
+        let analysis = detect(mesh, units, steps)?;
+        warn(&analysis.warnings);
+        return Ok(analysis.landmarks);
+    };
+    let mut set = LandmarkSet::load(path)?;
+    set.snap(mesh, &SurfaceIndex::new(mesh))
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    Ok(set)
+}
+
+fn warn(warnings: &[String]) {
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+}
+
+fn text(analysis: &FaceAnalysis, seconds: f64) -> Result<String> {
+    let set = &analysis.landmarks;
+    let mut s = String::new();
+    let unit = set.units.name();
+    writeln!(
+        s,
+        "landmarks ({unit}, {seconds:.2} s; mirror RMS {:.3} {unit}):",
+        analysis.mirror.rms
+    )?;
+    for name in LANDMARK_NAMES {
+        match set.get(name) {
+            Some(l) => writeln!(
+                s,
+                "  {name:7} {:10.3} {:10.3} {:10.3}  vertex {:7}  confidence {:.2}",
+                l.position.x, l.position.y, l.position.z, l.vertex, l.confidence
+            )?,
+            None => writeln!(s, "  {name:7} missing")?,
+        }
+    }
+    let f = &analysis.frame;
+    writeln!(
+        s,
+        "mid-sagittal plane: point {:.3?}, normal (to the subject's left) {:.4?}",
+        f.origin.to_array(),
+        f.left.to_array()
+    )?;
+    Ok(s)
+}
