@@ -37,6 +37,42 @@ pub enum Command {
     Curvature(CurvatureArgs),
     /// Kriging (DACE) surrogate models: fit, predict, and compact surface-region models.
     Krige(KrigeArgs),
+    /// Cut the surface into connected convex, concave, saddle and flat regions, with their
+    /// areas, mean curvatures, boundaries and neighbours.
+    Regions(RegionsArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct RegionsArgs {
+    /// Mesh file.
+    pub mesh: PathBuf,
+    /// Curvature estimator (see `trimetric curvature --help`).
+    #[arg(long, value_enum, default_value_t = CurvatureMethod::SectionsFit)]
+    pub method: CurvatureMethod,
+    /// Curvature neighbourhood: ring cluster of this order (default: the method's).
+    #[arg(long, conflicts_with = "radius")]
+    pub rings: Option<u8>,
+    /// Curvature neighbourhood: ball of this radius, in the mesh's units.
+    #[arg(long)]
+    pub radius: Option<f64>,
+    /// Curvatures below this magnitude count as flat (default: 0.5 / bounding-box diagonal).
+    #[arg(long)]
+    pub flat: Option<f64>,
+    /// Iterations of area-weighted 1-ring smoothing of the curvature before classifying.
+    #[arg(long, value_name = "N", default_value_t = trimetric::regions::DEFAULT_SMOOTHING)]
+    pub smooth: usize,
+    /// Regions smaller than this area (mesh units², e.g. mm²) are merged into the neighbour
+    /// they share the most boundary with (default: 0.1% of the mesh's area; 0: no cleanup).
+    #[arg(long, value_name = "A")]
+    pub min_area: Option<f64>,
+    /// Write the regions: .json (every region with its vertex list, boundary loops and
+    /// neighbours; usable by `krige surface --region regions:FILE:ID`) or .ply (the mesh
+    /// with vertex properties `region` and `class`, coloured by class).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Print a JSON summary (no per-vertex lists) instead of text.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Args)]
@@ -353,9 +389,10 @@ pub struct KrigePredictArgs {
 pub struct KrigeSurfaceArgs {
     /// Mesh file.
     pub mesh: PathBuf,
-    /// The region: `vertices:FILE` (one index per line, or CSV), `ball:x,y,z,r` (within
-    /// Euclidean radius r of the closest surface point, connected) or `geodesic:P,r` (P is
-    /// `v123` or `x,y,z`).
+    /// The region: `vertices:FILE` (one index per line, or CSV), `regions:FILE.json:ID`
+    /// (region ID of a file written by `trimetric regions -o FILE.json`), `ball:x,y,z,r`
+    /// (within Euclidean radius r of the closest surface point, connected) or
+    /// `geodesic:P,r` (P is `v123` or `x,y,z`).
     #[arg(long, allow_hyphen_values = true)]
     pub region: String,
     /// Stop before the model has more than N parameters.

@@ -55,26 +55,43 @@ pub fn run(args: CurvatureArgs, mut steps: Steps) -> Result<()> {
 
 /// The method with its options from the command line.
 fn method(args: &CurvatureArgs) -> Result<Method> {
-    let neighbourhood = match (args.rings, args.radius) {
+    method_from(
+        args.method,
+        args.rings,
+        args.radius,
+        args.degree,
+        args.angles,
+    )
+}
+
+/// The method with its options from the command-line values (also used by `regions`).
+pub(super) fn method_from(
+    kind: CurvatureMethod,
+    rings: Option<u8>,
+    radius: Option<f64>,
+    degree: Option<u8>,
+    angles: Option<u16>,
+) -> Result<Method> {
+    let neighbourhood = match (rings, radius) {
         (Some(k), _) => Some(Neighbourhood::Rings(k)),
         (_, Some(r)) => Some(Neighbourhood::Radius(r)),
         _ => None,
     };
-    if let Some(d) = args.degree {
+    if let Some(d) = degree {
         if !(2..=curvature::MAX_DEGREE).contains(&d) {
             bail!("--degree must be 2..={}, got {d}", curvature::MAX_DEGREE);
         }
     }
-    if args.angles.is_some_and(|a| a < 3) {
+    if angles.is_some_and(|a| a < 3) {
         bail!("--angles must be at least 3");
     }
-    Ok(match args.method {
+    Ok(match kind {
         CurvatureMethod::Sections => {
             let d = SectionsOptions::default();
             Method::Sections(SectionsOptions {
                 neighbourhood: neighbourhood.unwrap_or(d.neighbourhood),
-                degree: args.degree.unwrap_or(d.degree),
-                angles: args.angles.unwrap_or(d.angles),
+                degree: degree.unwrap_or(d.degree),
+                angles: angles.unwrap_or(d.angles),
                 ..d
             })
         }
@@ -82,8 +99,8 @@ fn method(args: &CurvatureArgs) -> Result<Method> {
             let d = SectionsFitOptions::default();
             Method::SectionsFit(SectionsFitOptions {
                 neighbourhood,
-                degree: args.degree.unwrap_or(d.degree),
-                angles: args.angles.unwrap_or(d.angles),
+                degree: degree.unwrap_or(d.degree),
+                angles: angles.unwrap_or(d.angles),
                 ..d
             })
         }
@@ -98,7 +115,7 @@ fn method(args: &CurvatureArgs) -> Result<Method> {
             let d = JetOptions::default();
             Method::Jet(JetOptions {
                 neighbourhood: neighbourhood.unwrap_or(d.neighbourhood),
-                degree: args.degree.unwrap_or(d.degree),
+                degree: degree.unwrap_or(d.degree),
                 ..d
             })
         }

@@ -222,8 +222,13 @@ fn input_columns(model: &Kriging, table: &Table, path: &Path) -> Result<Vec<usiz
 
 fn run_surface(args: KrigeSurfaceArgs, mut steps: Steps) -> Result<()> {
     let mut inputs: Vec<&Path> = vec![&args.mesh];
-    let region_file = args.region.strip_prefix("vertices:").map(Path::new);
-    inputs.extend(region_file);
+    let region_file = args.region.strip_prefix("vertices:").or_else(|| {
+        args.region
+            .strip_prefix("regions:")
+            .and_then(|r| r.rsplit_once(':'))
+            .map(|(file, _)| file)
+    });
+    inputs.extend(region_file.map(Path::new));
     io::atomic::refuse_overwrite(&args.out, &inputs)?;
     if let Some(m) = &args.mesh_out {
         io::atomic::refuse_overwrite(m, &inputs)?;
@@ -297,13 +302,29 @@ fn run_surface(args: KrigeSurfaceArgs, mut steps: Steps) -> Result<()> {
     output::print(&s)
 }
 
-/// `vertices:FILE`, `ball:x,y,z,r` or `geodesic:P,r`.
+/// `vertices:FILE`, `regions:FILE.json:ID`, `ball:x,y,z,r` or `geodesic:P,r`.
 fn parse_region(mesh: &trimetric::TriMesh, spec: &str) -> Result<Region> {
     let (kind, rest) = spec.split_once(':').with_context(|| {
-        format!("--region '{spec}': expected vertices:FILE, ball:x,y,z,r or geodesic:P,r")
+        format!(
+            "--region '{spec}': expected vertices:FILE, regions:FILE.json:ID, ball:x,y,z,r or geodesic:P,r"
+        )
     })?;
     match kind {
         "vertices" => read_vertex_list(Path::new(rest)).map(Region::Vertices),
+        "regions" => {
+            let (file, id) = rest
+                .rsplit_once(':')
+                .with_context(|| format!("--region '{spec}': expected regions:FILE.json:ID"))?;
+            let id: u32 = id.trim().parse().with_context(|| {
+                format!("--region '{spec}': the region ID '{id}' is not a number")
+            })?;
+            let vertices = trimetric::regions::read_region_vertices(
+                Path::new(file),
+                id,
+                Some(mesh.vertex_count()),
+            )?;
+            Ok(Region::Vertices(vertices))
+        }
         "ball" => {
             let v = numbers(rest)
                 .ok()
@@ -325,7 +346,9 @@ fn parse_region(mesh: &trimetric::TriMesh, spec: &str) -> Result<Region> {
             let source: SurfacePoint = super::geodesic::parse_point(mesh, &mut None, point)?;
             Ok(Region::Geodesic { source, radius })
         }
-        _ => bail!("--region '{spec}': unknown kind '{kind}' (vertices, ball or geodesic)"),
+        _ => {
+            bail!("--region '{spec}': unknown kind '{kind}' (vertices, regions, ball or geodesic)")
+        }
     }
 }
 

@@ -6,6 +6,7 @@ mod demo;
 mod geodesic;
 mod info;
 mod krige;
+mod regions;
 mod repair;
 mod shape;
 
@@ -30,6 +31,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Geodesic(a) => geodesic::run(a, steps),
         Command::Curvature(a) => curvature::run(a, steps),
         Command::Krige(a) => krige::run(a, steps),
+        Command::Regions(a) => regions::run(a, steps),
     }
 }
 

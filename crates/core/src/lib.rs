@@ -16,6 +16,7 @@
 //! - [`io`]: PLY, OBJ, STL, OFF readers and writers, CSV of per-vertex values.
 //! - [`validate`], [`repair`]: find what is wrong with a mesh, fix what is safe to fix.
 //! - [`shapes`]: analytic test surfaces (spheres, planes, cylinders, tori, ...).
+//! - [`regions`]: the surface cut into connected convex, concave, saddle and flat regions.
 //! - [`kriging`]: DACE kriging models (fit, predict with MSE and gradients, JSON) and
 //!   compact kriged models of surface regions.
 //!
@@ -41,6 +42,7 @@ pub mod kriging;
 pub mod laplacian;
 pub mod math;
 pub mod mesh;
+pub mod regions;
 pub mod repair;
 pub mod shapes;
 pub mod spatial;
