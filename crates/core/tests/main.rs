@@ -9,6 +9,7 @@ mod geodesic;
 mod io;
 mod kriging;
 mod properties;
+mod regions;
 mod repair;
 mod shared_data;
 mod validate;
