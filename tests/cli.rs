@@ -540,3 +540,180 @@ fn krige_surface_reports_parameters_and_errors() {
     assert!(!o.status.success());
     assert!(stderr(&o).contains("ball:x,y,z,r"), "{}", stderr(&o));
 }
+
+#[test]
+fn regions_json_file_summary_ply_and_kriging_follow_the_contract() {
+    let dir = tempfile::tempdir().unwrap();
+    let torus = dir.path().join("torus.ply");
+    let o = trimetric(&[
+        "shape",
+        "torus",
+        "--vertices",
+        "6000",
+        "-o",
+        torus.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let file = dir.path().join("regions.json");
+    let o = trimetric(&[
+        "regions",
+        torus.to_str().unwrap(),
+        "-o",
+        file.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let written: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    for v in [&summary, &written] {
+        for key in ["vertices", "regions", "counts", "seconds", "flat_threshold"] {
+            assert!(v.get(key).is_some(), "missing key {key}");
+        }
+        assert_eq!(v["counts"]["convex"], 1);
+        assert_eq!(v["counts"]["saddle"], 1);
+        assert_eq!(v["counts"]["concave"], 0);
+        assert_eq!(v["counts"]["flat"], 0);
+        assert_eq!(v["regions"].as_array().unwrap().len(), 2);
+    }
+    let regions = written["regions"].as_array().unwrap();
+    let mut all = Vec::new();
+    for r in regions {
+        for key in [
+            "id",
+            "class",
+            "vertices",
+            "area",
+            "mean_k1",
+            "mean_k2",
+            "mean_h",
+            "mean_k",
+            "centroid",
+            "boundary",
+            "neighbours",
+        ] {
+            assert!(r.get(key).is_some(), "missing region key {key}");
+        }
+        all.extend(
+            r["vertices"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_u64().unwrap()),
+        );
+        assert_eq!(r["boundary"].as_array().unwrap().len(), 2);
+    }
+    all.sort_unstable();
+    assert_eq!(
+        all,
+        (0..written["vertices"].as_u64().unwrap()).collect::<Vec<_>>()
+    );
+    // The summary has no per-vertex lists.
+    assert!(summary["regions"][0].get("vertices").is_none());
+    assert!(summary["regions"][0]["vertex_count"].is_u64());
+    // A region of the file is a kriging region.
+    let model = dir.path().join("band.json");
+    let spec = format!("regions:{}:0", file.display());
+    let o = trimetric(&[
+        "krige",
+        "surface",
+        torus.to_str().unwrap(),
+        "--region",
+        &spec,
+        "--max-params",
+        "60",
+        "-o",
+        model.to_str().unwrap(),
+        "--json",
+    ]);
+    // The outer band is a ring: not a height field over one plane, but it fits.
+    assert!(o.status.success(), "{}", stderr(&o));
+    let fit: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(
+        fit["vertices"].as_u64().unwrap() as usize,
+        regions[0]["vertices"].as_array().unwrap().len()
+    );
+    let o = trimetric(&[
+        "krige",
+        "surface",
+        torus.to_str().unwrap(),
+        "--region",
+        &format!("regions:{}:7", file.display()),
+        "-o",
+        dir.path().join("none.json").to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("no region 7"), "{}", stderr(&o));
+    assert!(!dir.path().join("none.json").exists());
+    // PLY: region and class per vertex.
+    let ply = dir.path().join("regions.ply");
+    let o = trimetric(&[
+        "regions",
+        torus.to_str().unwrap(),
+        "-o",
+        ply.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("2 regions"), "{}", stdout(&o));
+    let bytes = std::fs::read(&ply).unwrap();
+    let header = String::from_utf8_lossy(&bytes[..400]);
+    assert!(header.contains("property double region") && header.contains("property double class"));
+    // Bad options and outputs: an error line, nothing written.
+    let bad = dir.path().join("regions.txt");
+    for args in [
+        vec![
+            "regions",
+            torus.to_str().unwrap(),
+            "-o",
+            bad.to_str().unwrap(),
+        ],
+        vec![
+            "regions",
+            torus.to_str().unwrap(),
+            "--flat=-1",
+            "-o",
+            bad.to_str().unwrap(),
+        ],
+        vec!["regions", torus.to_str().unwrap(), "--min-area", "nan"],
+        vec!["regions", "/nonexistent/mesh.ply"],
+    ] {
+        let o = trimetric(&args);
+        assert!(!o.status.success(), "{args:?}");
+        assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+    }
+    assert!(!bad.exists());
+}
+
+#[test]
+fn regions_of_the_sample_face_put_the_nose_tip_in_a_convex_region() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("face.json");
+    let o = trimetric(&[
+        "regions",
+        sample().to_str().unwrap(),
+        "-o",
+        file.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    // Vertex 11365 is the nose tip (pronasale): in a convex region of a few cm².
+    let written: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    let nose = written["regions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["vertices"].as_array().unwrap().iter().any(|x| x == 11365))
+        .unwrap();
+    assert_eq!(nose["class"], "convex");
+    let area = nose["area"].as_f64().unwrap();
+    assert!((100.0..2000.0).contains(&area), "nose area {area} mm²");
+    let n = v["regions"].as_array().unwrap().len();
+    let initial = v["initial_regions"].as_u64().unwrap() as usize;
+    assert!((10..=80).contains(&n), "{n} regions");
+    assert!(initial > n, "the cleanup merges: {initial} -> {n}");
+    for class in ["convex", "concave", "saddle"] {
+        assert!(v["counts"][class].as_u64().unwrap() > 0, "{class}");
+    }
+}

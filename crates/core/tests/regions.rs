@@ -33,7 +33,10 @@ fn check_invariants(mesh: &TriMesh, seg: &Segmentation) {
     for (i, r) in seg.regions.iter().enumerate() {
         assert_eq!(r.id as usize, i);
         assert!(!r.vertices.is_empty());
-        assert!(r.vertices.windows(2).all(|w| w[0] < w[1]), "sorted, no repeats");
+        assert!(
+            r.vertices.windows(2).all(|w| w[0] < w[1]),
+            "sorted, no repeats"
+        );
         for &v in &r.vertices {
             seen[v as usize] += 1;
             assert_eq!(seg.labels[v as usize], Some(r.id));
@@ -56,7 +59,10 @@ fn check_invariants(mesh: &TriMesh, seg: &Segmentation) {
     let mut joined = HashSet::new();
     for e in 0..conn.edge_count() as u32 {
         let [a, b] = conn.edge_vertices(e);
-        let (la, lb) = (seg.labels[a as usize].unwrap(), seg.labels[b as usize].unwrap());
+        let (la, lb) = (
+            seg.labels[a as usize].unwrap(),
+            seg.labels[b as usize].unwrap(),
+        );
         if la != lb {
             joined.insert((la, lb));
             joined.insert((lb, la));
@@ -139,8 +145,16 @@ fn torus_is_a_convex_outer_and_a_saddle_inner_band_of_the_analytic_areas() {
     let v0 = c0.acos();
     let convex = 2.0 * PI * small * (2.0 * big * v0 + 2.0 * small * v0.sin());
     let saddle = 4.0 * PI * PI * big * small - convex;
-    let outer = seg.regions.iter().find(|r| r.class == Class::Convex).unwrap();
-    let inner = seg.regions.iter().find(|r| r.class == Class::Saddle).unwrap();
+    let outer = seg
+        .regions
+        .iter()
+        .find(|r| r.class == Class::Convex)
+        .unwrap();
+    let inner = seg
+        .regions
+        .iter()
+        .find(|r| r.class == Class::Saddle)
+        .unwrap();
     let area = mesh.area();
     // Compare shares of the mesh's area (the polyhedral area is slightly below 4π²Rr).
     let share = |a: f64| a / area;
@@ -204,7 +218,8 @@ fn height_field_class(f: impl Fn(f64, f64) -> f64, x: f64, y: f64, flat: f64) ->
     let fy = (f(x, y + h) - f(x, y - h)) / (2.0 * h);
     let fxx = (f(x + h, y) - 2.0 * f(x, y) + f(x - h, y)) / (h * h);
     let fyy = (f(x, y + h) - 2.0 * f(x, y) + f(x, y - h)) / (h * h);
-    let fxy = (f(x + h, y + h) - f(x + h, y - h) - f(x - h, y + h) + f(x - h, y - h)) / (4.0 * h * h);
+    let fxy =
+        (f(x + h, y + h) - f(x + h, y - h) - f(x - h, y + h) + f(x - h, y - h)) / (4.0 * h * h);
     let w2 = 1.0 + fx * fx + fy * fy;
     let gauss = (fxx * fyy - fxy * fxy) / (w2 * w2);
     // Towards the normal the mean curvature is this; ours has the opposite sign.
@@ -327,7 +342,10 @@ fn noisy_sphere_stays_one_region_after_smoothing_and_cleanup() {
     check_invariants(&mesh, &seg);
     assert_eq!(seg.regions.len(), 1, "{:?}", seg.counts());
     assert_eq!(seg.regions[0].class, Class::Convex);
-    assert!(seg.initial_regions < raw.initial_regions, "smoothing alone helps");
+    assert!(
+        seg.initial_regions < raw.initial_regions,
+        "smoothing alone helps"
+    );
     // The default estimator adapts to the noise.
     let seg = regions(&mesh, &RegionOptions::default());
     assert_eq!(seg.regions.len(), 1);
@@ -443,9 +461,13 @@ fn region_vertices_round_trip_through_the_json_file() {
         let back = read_region_vertices(&path, r.id, Some(mesh.vertex_count())).unwrap();
         assert_eq!(back, r.vertices);
     }
-    let missing = read_region_vertices(&path, 99, None).unwrap_err().to_string();
+    let missing = read_region_vertices(&path, 99, None)
+        .unwrap_err()
+        .to_string();
     assert!(missing.contains("no region 99"), "{missing}");
-    let wrong = read_region_vertices(&path, 0, Some(10)).unwrap_err().to_string();
+    let wrong = read_region_vertices(&path, 0, Some(10))
+        .unwrap_err()
+        .to_string();
     assert!(wrong.contains("10"), "{wrong}");
     // The summary has no per-vertex lists.
     let summary = seg.summary_json();
