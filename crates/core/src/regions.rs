@@ -90,9 +90,9 @@ pub const MAX_CURVATURE_PER_EDGE: f64 = 2.0;
 /// Default number of smoothing iterations ([`RegionOptions::smoothing`]).
 pub const DEFAULT_SMOOTHING: usize = 3;
 
-/// Default minimum region area as a fraction of the mesh's area: 0.1 %, about 25 mm² on a
-/// face scan of 250 cm² (the size of a nasal alar crease). Scale-free, like the default
-/// flatness threshold.
+/// Default minimum region area as a fraction of the mesh's area: 0.1 %, about 54 mm² on the
+/// sample face scan (542 cm², a head front), below the size of an alar crease or an inner eye
+/// corner. Scale-free, like the default flatness threshold.
 pub const DEFAULT_MIN_AREA_FRACTION: f64 = 0.001;
 
 /// Settings of [`segment`].
