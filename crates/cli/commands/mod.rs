@@ -7,6 +7,7 @@ mod geodesic;
 mod info;
 mod krige;
 mod landmarks;
+mod regions;
 mod repair;
 mod shape;
 
@@ -32,6 +33,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Curvature(a) => curvature::run(a, steps),
         Command::Krige(a) => krige::run(a, steps),
         Command::Landmarks(a) => landmarks::run(a, steps),
+        Command::Regions(a) => regions::run(a, steps),
     }
 }
 
