@@ -3,9 +3,16 @@
 //!
 //! - [`plane`]: [`Plane`], mirror reflection.
 //! - [`landmark`]: [`Landmark`], [`LandmarkSet`] and its JSON file format, [`Units`].
+//! - [`measure`]: geodesic and straight-line distances between landmark pairs, left/right
+//!   region areas and volumes.
+//! - [`symmetry`]: the Symmetry Index and the per-vertex asymmetry map.
+//! - [`synthetic`]: an exactly mirror-symmetric synthetic face for tests.
 
 pub mod landmark;
+pub mod measure;
 pub mod plane;
+pub mod symmetry;
+pub mod synthetic;
 
 pub use landmark::{Landmark, LandmarkSet, Units};
 pub use plane::Plane;

@@ -1,0 +1,221 @@
+//! Measurements and the Symmetry Index on the exactly mirror-symmetric synthetic face, with
+//! asymmetries of known size and place.
+
+use trimetric::face::measure::{self, default_pairs, Pair, Status};
+use trimetric::face::symmetry::{self, fit_plane, Side, SymmetryOptions, SymmetryReport};
+use trimetric::face::synthetic::{Bump, SyntheticFace};
+use trimetric::face::{Landmark, LandmarkSet, Plane};
+use trimetric::geodesic::Method;
+use trimetric::spatial::SurfaceIndex;
+use trimetric::{TriMesh, Vec3};
+
+/// The left cheek, where the bumps go (x > 0 is the subject's left).
+const CHEEK: [f64; 2] = [35.0, 0.0];
+
+fn face(spec: &SyntheticFace, with_plane: bool) -> (TriMesh, SurfaceIndex, LandmarkSet) {
+    let mesh = spec.mesh();
+    let index = SurfaceIndex::new(&mesh);
+    let set = spec.landmarks(&mesh, &index, with_plane);
+    (mesh, index, set)
+}
+
+fn bumped(height: f64) -> SyntheticFace {
+    SyntheticFace {
+        step: 1.0,
+        bumps: vec![Bump {
+            centre: CHEEK,
+            height,
+            sigma: 8.0,
+        }],
+        left_stretch: 0.0,
+    }
+}
+
+fn report(spec: &SyntheticFace, with_plane: bool) -> SymmetryReport {
+    let (mesh, index, set) = face(spec, with_plane);
+    let plane = symmetry::plane_for(&set).unwrap();
+    symmetry::symmetry(&mesh, &index, &set, &plane, &SymmetryOptions::default()).unwrap()
+}
+
+#[test]
+fn the_synthetic_face_is_exactly_mirror_symmetric() {
+    let mesh = SyntheticFace::default().mesh();
+    let index = SurfaceIndex::new(&mesh);
+    let plane = Plane::new(Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0)).unwrap();
+    for v in 0..mesh.vertex_count() as u32 {
+        let m = plane.reflect(mesh.position(v));
+        let u = index.nearest_vertex(&mesh, m).unwrap();
+        assert_eq!(mesh.position(u), m);
+    }
+}
+
+#[test]
+fn a_symmetric_face_has_a_zero_index_and_map() {
+    for with_plane in [true, false] {
+        let r = report(&SyntheticFace::default(), with_plane);
+        eprintln!(
+            "symmetric (plane given: {with_plane}): SI {:.3e} rms {:.3e} mm max {:.3e} mm, \
+             components {:?}",
+            r.symmetry_index, r.rms_mm, r.max_mm, r.components
+        );
+        assert!(r.symmetry_index < 1e-6, "{}", r.symmetry_index);
+        assert!(r.rms_mm < 1e-6 && r.max_mm < 1e-6, "{} {}", r.rms_mm, r.max_mm);
+        for p in &r.pairs {
+            assert_eq!(p.status, Status::Ok, "{}", p.name);
+            assert!(p.relative_difference.unwrap() < 1e-6, "{p:?}");
+        }
+        for g in &r.regions {
+            assert!(g.left.is_some() && g.right.is_some(), "{}", g.name);
+            assert!(g.area_difference.unwrap() < 1e-6, "{g:?}");
+            assert!(g.curvedness_difference.unwrap() < 1e-6, "{g:?}");
+        }
+        // Only the boundary, whose mirror lands on the boundary, is left out.
+        assert!(r.excluded_vertices < 2 * (141 + 201), "{}", r.excluded_vertices);
+    }
+}
+
+#[test]
+fn the_fitted_plane_of_symmetric_landmarks_is_the_midplane() {
+    let (_, _, set) = face(&SyntheticFace::default(), false);
+    let plane = fit_plane(&set).unwrap();
+    assert!((plane.normal - Vec3::new(1.0, 0.0, 0.0)).norm() < 1e-12);
+    assert!(plane.signed_distance(Vec3::new(0.0, 0.0, 0.0)).abs() < 1e-12);
+    let mut lonely = set.clone();
+    lonely.landmarks.retain(|n, _| !n.ends_with("_l"));
+    assert!(fit_plane(&lonely).is_err());
+}
+
+#[test]
+fn the_index_grows_with_the_size_of_a_cheek_bump_and_finds_it() {
+    let symmetric = report(&SyntheticFace::default(), false);
+    let mut last = symmetric.symmetry_index;
+    for height in [0.5, 1.0, 2.0, 4.0] {
+        let r = report(&bumped(height), false);
+        let worst = r.worst.as_ref().unwrap();
+        eprintln!(
+            "bump {height} mm: SI {:.5} rms {:.4} mm max {:.3} mm, worst {:?} at {:?} \
+             ({:?}, region {:?}), components {:?}",
+            r.symmetry_index,
+            r.rms_mm,
+            r.max_mm,
+            worst.side,
+            worst.position.to_array(),
+            worst.landmark,
+            worst.region,
+            r.components
+        );
+        assert!(r.symmetry_index > last, "{height}: {} <= {last}", r.symmetry_index);
+        last = r.symmetry_index;
+        assert_eq!(worst.side, Side::Left);
+        assert_eq!(worst.region.as_deref(), Some("cheek_l"));
+        let at = worst.position;
+        assert!(
+            ((at.x - CHEEK[0]).powi(2) + (at.y - CHEEK[1]).powi(2)).sqrt() < 4.0,
+            "{at:?}"
+        );
+        let cheek = r.regions.iter().find(|g| g.name == "cheek").unwrap();
+        assert_eq!(cheek.protruding, Some(Side::Left));
+        assert!(cheek.left.as_ref().unwrap().volume_mm3 > cheek.right.as_ref().unwrap().volume_mm3);
+        if height == 1.0 {
+            // A 1 mm change stands far above the symmetric face's numerical noise.
+            assert!(r.rms_mm > 0.05 && r.rms_mm > 1e4 * symmetric.rms_mm.max(1e-12));
+            assert!(r.max_mm > 0.8 && r.max_mm < 1.2, "{}", r.max_mm);
+            assert!(r.symmetry_index > 1e3 * symmetric.symmetry_index.max(1e-12));
+        }
+    }
+}
+
+#[test]
+fn a_one_sided_stretch_lengthens_the_left_distances() {
+    let mut last = 0.0;
+    for stretch in [0.01, 0.02, 0.04] {
+        let spec = SyntheticFace {
+            left_stretch: stretch,
+            ..SyntheticFace::default()
+        };
+        let r = report(&spec, false);
+        eprintln!(
+            "stretch {stretch}: SI {:.5} rms {:.4} mm, components {:?}",
+            r.symmetry_index, r.rms_mm, r.components
+        );
+        assert!(r.symmetry_index > last);
+        last = r.symmetry_index;
+        let ex_ch = r.pairs.iter().find(|p| p.name == "ex_ch").unwrap();
+        assert_eq!(ex_ch.longer, Some(Side::Left));
+    }
+}
+
+#[test]
+fn measurements_cover_the_default_pairs_and_report_missing_ones() {
+    let (mesh, index, mut set) = face(&SyntheticFace::default(), true);
+    set.landmarks.remove("gn");
+    let pairs = default_pairs();
+    let m = measure::measure(&mesh, &index, &set, &pairs, &Method::Exact).unwrap();
+    assert_eq!(m.len(), pairs.len());
+    for x in &m {
+        if x.to == "gn" {
+            assert_eq!(x.status, Status::Missing);
+            assert_eq!(x.missing, vec!["gn".to_string()]);
+            assert!(x.geodesic.is_none());
+            continue;
+        }
+        assert_eq!(x.status, Status::Ok, "{}", x.pair);
+        let (g, e, l) = (x.geodesic.unwrap(), x.euclidean.unwrap(), x.path_length.unwrap());
+        assert!(g >= e - 1e-9, "{}: {g} < {e}", x.pair);
+        assert!((l - g).abs() < 1e-6 * g, "{}: {l} vs {g}", x.pair);
+        let from = set.position(&x.from).unwrap();
+        let to = set.position(&x.to).unwrap();
+        assert!(x.path[0].distance(from) < 1e-9 && x.path.last().unwrap().distance(to) < 1e-9);
+    }
+    let mouth = m.iter().find(|x| x.pair == "mouth_width").unwrap();
+    assert!(mouth.geodesic.unwrap() > 50.0 && mouth.geodesic.unwrap() < 60.0);
+}
+
+#[test]
+fn a_landmark_inside_a_face_is_measured_from_that_point() {
+    let mesh = trimetric::shapes::plane_grid(20, 20, 20.0, 20.0);
+    let index = SurfaceIndex::new(&mesh);
+    let mut set = LandmarkSet::default();
+    for (name, x) in [("a", -5.3), ("b", 4.45)] {
+        let l = Landmark {
+            position: Vec3::new(x, 0.27, 0.0),
+            vertex: 0,
+            confidence: 1.0,
+        };
+        set.landmarks.insert(name.into(), l);
+    }
+    let pair = [Pair::new("ab", "a", "b")];
+    for method in [Method::Exact, Method::Edge] {
+        let m = measure::measure(&mesh, &index, &set, &pair, &method).unwrap();
+        assert!((m[0].euclidean.unwrap() - 9.75).abs() < 1e-12);
+        if method == Method::Exact {
+            assert!((m[0].geodesic.unwrap() - 9.75).abs() < 1e-9, "{:?}", m[0]);
+        } else {
+            assert!(m[0].geodesic.unwrap() >= 9.75);
+        }
+    }
+}
+
+#[test]
+fn landmarks_on_different_pieces_are_unreachable() {
+    let a = trimetric::shapes::plane_grid(4, 4, 1.0, 1.0);
+    let (mut positions, mut faces) = a.clone().into_parts();
+    let n = positions.len() as u32;
+    positions.extend(a.positions().iter().map(|&p| p + Vec3::new(5.0, 0.0, 0.0)));
+    faces.extend(a.faces().iter().map(|t| t.map(|v| v + n)));
+    let mesh = TriMesh::new(positions, faces).unwrap();
+    let index = SurfaceIndex::new(&mesh);
+    let mut set = LandmarkSet::default();
+    for (name, x) in [("a", 0.0), ("b", 5.0)] {
+        let l = Landmark {
+            position: Vec3::new(x, 0.0, 0.0),
+            vertex: 0,
+            confidence: 1.0,
+        };
+        set.landmarks.insert(name.into(), l);
+    }
+    let m = measure::measure(&mesh, &index, &set, &[Pair::new("ab", "a", "b")], &Method::Exact)
+        .unwrap();
+    assert_eq!(m[0].status, Status::Unreachable);
+    assert!(m[0].geodesic.is_none() && m[0].euclidean.is_some());
+}
