@@ -540,3 +540,167 @@ fn krige_surface_reports_parameters_and_errors() {
     assert!(!o.status.success());
     assert!(stderr(&o).contains("ball:x,y,z,r"), "{}", stderr(&o));
 }
+
+/// A synthetic symmetric face (5 grid cells per 10 mm) and its landmark file in `dir`, with
+/// optional `--bump`s.
+fn synthetic_face(dir: &Path, name: &str, bumps: &[&str]) -> (PathBuf, PathBuf) {
+    let mesh = dir.join(format!("{name}.ply"));
+    let landmarks = dir.join(format!("{name}.json"));
+    let mut args = vec![
+        "shape",
+        "face",
+        "--resolution",
+        "5",
+        "-o",
+        mesh.to_str().unwrap(),
+        "--landmarks-out",
+        landmarks.to_str().unwrap(),
+    ];
+    for b in bumps {
+        args.extend(["--bump", b]);
+    }
+    let o = trimetric(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    (mesh, landmarks)
+}
+
+#[test]
+fn measure_writes_the_documented_csv_and_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mesh, landmarks) = synthetic_face(dir.path(), "face", &[]);
+    let csv = dir.path().join("m.csv");
+    let (m, l, c) = (mesh.to_str().unwrap(), landmarks.to_str().unwrap(), csv.to_str().unwrap());
+    let o = trimetric(&["measure", m, "--landmarks", l, "-o", c]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "pair,from,to,geodesic,euclidean,path_length,status"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 21);
+    for r in &rows {
+        assert_eq!(r[6], "ok", "{r:?}");
+        let (g, e): (f64, f64) = (r[3].parse().unwrap(), r[4].parse().unwrap());
+        assert!(g >= e - 1e-9 && e > 0.0, "{r:?}");
+    }
+    let width = rows.iter().find(|r| r[0] == "mouth_width").unwrap();
+    assert_eq!((width[1], width[2]), ("ch_r", "ch_l"));
+
+    let o = trimetric(&["measure", m, "--landmarks", l, "--json", "--method", "edge", "--pair", "w=ch_r:ch_l", "--pair", "n:gn"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["method"], "edge");
+    let pairs = v["pairs"].as_array().unwrap();
+    assert_eq!(pairs.len(), 2);
+    assert_eq!(pairs[0]["pair"], "w");
+    assert_eq!(pairs[1]["pair"], "n-gn");
+    for p in pairs {
+        for key in ["geodesic", "euclidean", "path_length", "path", "status"] {
+            assert!(p.get(key).is_some(), "{key}");
+        }
+    }
+
+    // A missing landmark is reported, not dropped.
+    let o = trimetric(&["measure", m, "--landmarks", l, "--json", "--pair", "ch_r:xx"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["pairs"][0]["status"], "missing");
+    assert_eq!(v["pairs"][0]["missing"][0], "xx");
+    assert!(v["pairs"][0]["geodesic"].is_null());
+}
+
+#[test]
+fn symmetry_reports_the_documented_keys_and_finds_a_bump() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mesh, landmarks) = synthetic_face(dir.path(), "face", &[]);
+    let (bumped, bumped_landmarks) = synthetic_face(dir.path(), "bumped", &["35,0,1,8"]);
+    let report = dir.path().join("report.json");
+    let map = dir.path().join("map.ply");
+    let run = |mesh: &Path, landmarks: &Path| {
+        let o = trimetric(&[
+            "symmetry",
+            mesh.to_str().unwrap(),
+            "--landmarks",
+            landmarks.to_str().unwrap(),
+            "-o",
+            report.to_str().unwrap(),
+            "--map-out",
+            map.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+        v
+    };
+    let symmetric = run(&mesh, &landmarks);
+    for key in ["symmetry_index", "rms_mm", "pairs", "regions", "worst", "components", "weights"] {
+        assert!(symmetric.get(key).is_some(), "missing {key}");
+    }
+    for p in symmetric["pairs"].as_array().unwrap() {
+        for key in ["left", "right", "left_mm", "right_mm", "relative_difference"] {
+            assert!(p.get(key).is_some(), "missing pair key {key}");
+        }
+    }
+    let si = symmetric["symmetry_index"].as_f64().unwrap();
+    assert!(si < 1e-6, "{si}");
+    assert!(symmetric["rms_mm"].as_f64().unwrap() < 1e-6);
+    let (_, attributes) = trimetric::io::read_with_attributes(&map).unwrap();
+    let values = attributes.scalar("asymmetry").unwrap();
+    assert!(values.iter().filter(|v| v.is_finite()).all(|v| v.abs() < 1e-6));
+
+    let bump = run(&bumped, &bumped_landmarks);
+    assert!(bump["symmetry_index"].as_f64().unwrap() > 1e-3);
+    assert!(bump["rms_mm"].as_f64().unwrap() > 0.05);
+    assert_eq!(bump["worst"]["side"], "left");
+    assert_eq!(bump["worst"]["region"], "cheek_l");
+    let (_, attributes) = trimetric::io::read_with_attributes(&map).unwrap();
+    let max = attributes
+        .scalar("asymmetry")
+        .unwrap()
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
+    assert!(max > 0.8 && max < 1.2, "{max}");
+
+    // Text output names the side.
+    let o = trimetric(&["symmetry", bumped.to_str().unwrap(), "--landmarks", bumped_landmarks.to_str().unwrap()]);
+    assert!(stdout(&o).contains("the left side stands out"), "{}", stdout(&o));
+}
+
+#[test]
+fn face_commands_fail_clearly_and_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mesh, _) = synthetic_face(dir.path(), "face", &[]);
+    let m = mesh.to_str().unwrap();
+    let bad = dir.path().join("bad.json");
+    std::fs::write(&bad, b"{\"landmarks\": {\"prn\": {\"position\": [0, 0]}}}").unwrap();
+    let absent = dir.path().join("absent.json");
+    let out = dir.path().join("out.json");
+    let csv = dir.path().join("out.csv");
+    let map = dir.path().join("map.ply");
+    let (o_json, o_csv, o_map) = (out.to_str().unwrap(), csv.to_str().unwrap(), map.to_str().unwrap());
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["measure", m, "-o", o_csv], "--landmarks"),
+        (vec!["symmetry", m, "-o", o_json, "--map-out", o_map], "--landmarks"),
+        (vec!["measure", m, "--landmarks", bad.to_str().unwrap(), "-o", o_csv], "bad.json"),
+        (vec!["symmetry", m, "--landmarks", bad.to_str().unwrap(), "-o", o_json], "bad.json"),
+        (vec!["symmetry", m, "--landmarks", absent.to_str().unwrap(), "-o", o_json], "absent.json"),
+        (vec!["measure", m, "--landmarks", absent.to_str().unwrap(), "-o", "x.txt"], "x.txt"),
+        (vec!["symmetry", m, "--landmarks", absent.to_str().unwrap(), "--map-out", "m.obj"], "m.obj"),
+        (vec!["measure", m, "--landmarks", absent.to_str().unwrap(), "--pair", "nonsense"], "nonsense"),
+    ];
+    for (args, needle) in cases {
+        let o = trimetric(&args);
+        assert!(!o.status.success(), "{args:?}");
+        let err = stderr(&o);
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+    }
+    for p in [&out, &csv, &map] {
+        assert!(!p.exists(), "{} written", p.display());
+    }
+}

@@ -37,6 +37,72 @@ pub enum Command {
     Curvature(CurvatureArgs),
     /// Kriging (DACE) surrogate models: fit, predict, and compact surface-region models.
     Krige(KrigeArgs),
+    /// Anthropometric distances between face landmarks: geodesic, straight-line, path.
+    Measure(MeasureArgs),
+    /// Left/right Symmetry Index of a face and its per-vertex asymmetry map.
+    Symmetry(SymmetryArgs),
+}
+
+/// Where a face's landmarks come from.
+#[derive(Debug, Args)]
+pub struct LandmarkArgs {
+    /// Landmark file (JSON: `{"units", "landmarks": {"prn": {"position": [x,y,z]}, ...}}`);
+    /// positions are snapped to the surface.
+    #[arg(long, value_name = "JSON")]
+    pub landmarks: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct MeasureArgs {
+    /// Mesh file.
+    pub mesh: PathBuf,
+    #[command(flatten)]
+    pub landmarks: LandmarkArgs,
+    /// Geodesic method (default exact).
+    #[arg(long, value_enum, default_value_t = GeodesicMethod::Exact)]
+    pub method: GeodesicMethod,
+    /// A pair to measure instead of the default Farkas list: `FROM:TO` or `NAME=FROM:TO`;
+    /// repeat for several.
+    #[arg(long = "pair", value_name = "SPEC")]
+    pub pairs: Vec<String>,
+    /// Also measure the default left/right regions (geodesic discs: area, volume).
+    #[arg(long)]
+    pub regions: bool,
+    /// Write the measurements: .csv (`pair,from,to,geodesic,euclidean,path_length,status`) or
+    /// .json (as --json, with the paths).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct SymmetryArgs {
+    /// Mesh file.
+    pub mesh: PathBuf,
+    #[command(flatten)]
+    pub landmarks: LandmarkArgs,
+    /// Geodesic method for the pair distances and region discs (default exact).
+    #[arg(long, value_enum, default_value_t = GeodesicMethod::Exact)]
+    pub method: GeodesicMethod,
+    /// Component weights, e.g. `distances=1,areas=1,volumes=1,curvedness=1,shape_index=0.5,map=1`
+    /// (the defaults; name only those to change).
+    #[arg(long, value_name = "NAME=W,...")]
+    pub weights: Option<String>,
+    /// Leave out of the map vertices whose mirror image is farther than this from the
+    /// surface (mm).
+    #[arg(long, default_value_t = 10.0, value_name = "MM")]
+    pub cutoff: f64,
+    /// Write the report (JSON).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Write the mesh with the per-vertex `asymmetry` (mm, NaN where not mapped) as PLY.
+    #[arg(long, value_name = "PLY")]
+    pub map_out: Option<PathBuf>,
+    /// Print the report as JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Args)]
@@ -172,6 +238,13 @@ pub struct ShapeArgs {
     /// edges from a boundary). Positive curvature bends away from the outward normal.
     #[arg(long, value_name = "CSV")]
     pub truth_out: Option<PathBuf>,
+    /// Face: write its landmarks (JSON) here.
+    #[arg(long, value_name = "JSON")]
+    pub landmarks_out: Option<PathBuf>,
+    /// Face: add a Gaussian bump `x,y,height,sigma` (mm; x > 0 is the subject's left);
+    /// repeat for several.
+    #[arg(long, value_name = "X,Y,H,S", allow_hyphen_values = true)]
+    pub bump: Vec<String>,
     #[command(flatten)]
     pub out: OutputArgs,
 }
@@ -193,6 +266,9 @@ pub enum ShapeKind {
     Saddle,
     /// z = 0.6 x² + 0.4 y² over [−1, 1]².
     Paraboloid,
+    /// A synthetic, exactly mirror-symmetric face in mm (grid step 10 / resolution mm); its
+    /// landmarks with --landmarks-out.
+    Face,
 }
 
 #[derive(Debug, Args)]

@@ -3,11 +3,14 @@
 mod convert;
 mod curvature;
 mod demo;
+mod face;
 mod geodesic;
 mod info;
 mod krige;
+mod measure;
 mod repair;
 mod shape;
+mod symmetry;
 
 use std::path::Path;
 
@@ -30,6 +33,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Geodesic(a) => geodesic::run(a, steps),
         Command::Curvature(a) => curvature::run(a, steps),
         Command::Krige(a) => krige::run(a, steps),
+        Command::Measure(a) => measure::run(a, steps),
+        Command::Symmetry(a) => symmetry::run(a, steps),
     }
 }
 

@@ -4,7 +4,9 @@
 use std::path::Path;
 
 use anyhow::{bail, Result};
+use trimetric::face::synthetic::{Bump, SyntheticFace};
 use trimetric::io::{self, ScalarProperty, VertexAttributes};
+use trimetric::spatial::SurfaceIndex;
 use trimetric::shapes::{self, AnalyticSurface, Layout, NoiseLevel, Truth};
 use trimetric::TriMesh;
 
@@ -22,6 +24,12 @@ const MAX_SUBDIVISIONS: u32 = 10;
 const NOISE_SEED_OFFSET: u64 = 0x5EED_0F0F_0015;
 
 pub fn run(args: ShapeArgs, mut steps: Steps) -> Result<()> {
+    if args.kind == ShapeKind::Face {
+        return face(&args, steps);
+    }
+    if args.landmarks_out.is_some() || !args.bump.is_empty() {
+        bail!("--landmarks-out and --bump work with the face only");
+    }
     let surface = analytic_surface(args.kind);
     let noise = noise_level(&args)?;
     check_sizes(&args)?;
@@ -71,8 +79,64 @@ fn analytic_surface(kind: ShapeKind) -> Option<AnalyticSurface> {
         ShapeKind::Ellipsoid => "ellipsoid",
         ShapeKind::Saddle => "saddle",
         ShapeKind::Paraboloid => "paraboloid",
+        ShapeKind::Face => return None,
     };
     AnalyticSurface::standard(name)
+}
+
+/// `shape face`: the synthetic symmetric face (grid step 10 / resolution mm), optionally
+/// with bumps, and its landmarks.
+fn face(args: &ShapeArgs, mut steps: Steps) -> Result<()> {
+    if args.vertices.is_some()
+        || args.irregular
+        || args.noise_edge.is_some()
+        || args.noise_bbox.is_some()
+        || args.truth_out.is_some()
+    {
+        bail!("the face takes --resolution, --bump and --landmarks-out only");
+    }
+    if !(1..=40).contains(&args.resolution) {
+        bail!("the face's --resolution (grid cells per 10 mm) must be 1..=40");
+    }
+    let bumps = args
+        .bump
+        .iter()
+        .map(|b| {
+            let v: Vec<f64> = b
+                .split(',')
+                .map(|x| x.trim().parse::<f64>())
+                .collect::<Result<_, _>>()
+                .ok()
+                .filter(|v: &Vec<f64>| v.len() == 4 && v.iter().all(|x| x.is_finite()) && v[3] > 0.0)
+                .ok_or_else(|| anyhow::anyhow!("--bump '{b}': expected x,y,height,sigma with sigma > 0"))?;
+            Ok(Bump {
+                centre: [v[0], v[1]],
+                height: v[2],
+                sigma: v[3],
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    if let Some(l) = &args.landmarks_out {
+        io::atomic::refuse_overwrite(l, &[&args.out.output])?;
+        if l == &args.out.output {
+            bail!("{}: the mesh and the landmarks need different files", l.display());
+        }
+    }
+    let spec = SyntheticFace {
+        step: 10.0 / f64::from(args.resolution),
+        bumps,
+        left_stretch: 0.0,
+    };
+    let (mesh, _) = steps.run("generating", || spec.mesh());
+    super::write(&args.out, &[], &mesh, &VertexAttributes::none(), &mut steps)?;
+    let mut report = super::wrote(&args.out.output, &mesh);
+    if let Some(path) = &args.landmarks_out {
+        let index = SurfaceIndex::new(&mesh);
+        spec.landmarks(&mesh, &index, false).save(path)?;
+        report += &format!("wrote {} (landmarks)\n", path.display());
+    }
+    drop(steps);
+    output::print(&report)
 }
 
 /// The requested noise, after checking that the fraction is usable.

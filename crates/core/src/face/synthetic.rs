@@ -140,6 +140,38 @@ impl SyntheticFace {
         TriMesh::new(positions, faces).expect("the grid is a valid mesh")
     }
 
+    /// Height of the mesh (the piecewise linear surface, not the smooth function) above
+    /// `(x, y)`: landmarks placed there lie exactly on the mesh, and mirrored landmarks
+    /// exactly on mirrored points (a point above the smooth surface would snap to either of
+    /// two mirrored closest points where the mesh is concave across the midline).
+    pub fn mesh_height(&self, x: f64, y: f64) -> f64 {
+        let sx = if x > 0.0 { 1.0 + self.left_stretch } else { 1.0 };
+        let (gx, gy) = (x / (self.step * sx), y / self.step);
+        let (i, j) = (gx.floor(), gy.floor());
+        let (u, v) = (gx - i, gy - j);
+        let node = |a: f64, b: f64| {
+            let nx = a * self.step * if a > 0.0 { 1.0 + self.left_stretch } else { 1.0 };
+            self.height(nx, b * self.step)
+        };
+        let (z00, z10, z11, z01) = (
+            node(i, j),
+            node(i + 1.0, j),
+            node(i + 1.0, j + 1.0),
+            node(i, j + 1.0),
+        );
+        if i >= 0.0 {
+            if u >= v {
+                z00 + u * (z10 - z00) + v * (z11 - z10)
+            } else {
+                z00 + v * (z01 - z00) + u * (z11 - z01)
+            }
+        } else if u + v <= 1.0 {
+            z00 + u * (z10 - z00) + v * (z01 - z00)
+        } else {
+            z11 + (1.0 - u) * (z01 - z11) + (1.0 - v) * (z10 - z11)
+        }
+    }
+
     /// The landmarks of [`LANDMARKS`] on `mesh` (this face's mesh), snapped, with the
     /// mid-sagittal plane `x = 0` when `with_plane`. Landmarks on the stretched side move
     /// with the stretch.
@@ -147,7 +179,7 @@ impl SyntheticFace {
         let mut landmarks = BTreeMap::new();
         for (name, x, y) in LANDMARKS {
             let x = if x > 0.0 { x * (1.0 + self.left_stretch) } else { x };
-            let position = Vec3::new(x, y, self.height(x, y));
+            let position = Vec3::new(x, y, self.mesh_height(x, y));
             landmarks.insert(
                 name.to_string(),
                 Landmark {

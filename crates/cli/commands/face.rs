@@ -1,0 +1,55 @@
+//! What the face commands (`measure`, `symmetry`) share: where the landmarks come from and
+//! the geodesic method.
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use trimetric::face::LandmarkSet;
+use trimetric::geodesic::directions::DirectionOptions;
+use trimetric::geodesic::heat::HeatOptions;
+use trimetric::geodesic::Method;
+use trimetric::spatial::SurfaceIndex;
+use trimetric::TriMesh;
+
+use crate::cli::{GeodesicMethod, LandmarkArgs};
+
+/// The landmarks of `mesh`, snapped to its surface: from the file given with `--landmarks`.
+pub fn landmarks_for(
+    mesh_path: &Path,
+    mesh: &TriMesh,
+    index: &SurfaceIndex,
+    args: &LandmarkArgs,
+) -> Result<LandmarkSet> {
+    let Some(path) = &args.landmarks else {
+        anyhow::bail!(
+            "{}: no landmarks: give them with --landmarks FILE.json",
+            mesh_path.display()
+        );
+    };
+    let mut set = LandmarkSet::load(path)?;
+    set.snap(mesh, index)
+        .with_context(|| format!("{}: landmarks do not fit the mesh", path.display()))?;
+    Ok(set)
+}
+
+/// The method with its default options.
+pub fn geodesic_method(method: GeodesicMethod) -> Method {
+    match method {
+        GeodesicMethod::Edge => Method::Edge,
+        GeodesicMethod::Directions => Method::Directions(DirectionOptions::default()),
+        GeodesicMethod::Exact => Method::Exact,
+        GeodesicMethod::Heat => Method::Heat(HeatOptions::default()),
+        GeodesicMethod::Refine => Method::Refine { steiner: 3 },
+    }
+}
+
+/// Refuses outputs that would overwrite the inputs or each other.
+pub fn check_outputs(outputs: &[&Path], inputs: &[&Path]) -> Result<()> {
+    for out in outputs {
+        trimetric::io::atomic::refuse_overwrite(out, inputs)?;
+    }
+    if outputs.len() == 2 && outputs[0] == outputs[1] {
+        anyhow::bail!("{}: two outputs to the same file", outputs[0].display());
+    }
+    Ok(())
+}

@@ -1,0 +1,166 @@
+//! `trimetric measure`: anthropometric distances between face landmarks.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::{bail, Result};
+use serde_json::json;
+use trimetric::face::measure::{self, Measurement, Pair, RegionMeasurement};
+use trimetric::io;
+use trimetric::spatial::SurfaceIndex;
+
+use super::face::{check_outputs, geodesic_method, landmarks_for};
+use crate::cli::MeasureArgs;
+use crate::output;
+use crate::progress::Steps;
+
+/// The two kinds of output file.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Csv,
+    Json,
+}
+
+fn kind(path: &Path) -> Result<Kind> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("csv") => Ok(Kind::Csv),
+        Some("json") => Ok(Kind::Json),
+        _ => bail!("{}: measurements are written as .csv or .json", path.display()),
+    }
+}
+
+pub fn run(args: MeasureArgs, mut steps: Steps) -> Result<()> {
+    let mut inputs: Vec<&Path> = vec![&args.mesh];
+    if let Some(l) = &args.landmarks.landmarks {
+        inputs.push(l);
+    }
+    if let Some(out) = &args.output {
+        kind(out)?;
+        check_outputs(&[out], &inputs)?;
+    }
+    let pairs: Vec<Pair> = if args.pairs.is_empty() {
+        measure::default_pairs()
+    } else {
+        args.pairs
+            .iter()
+            .map(|s| Pair::parse(s))
+            .collect::<trimetric::Result<_>>()?
+    };
+    let (mesh, _, _) = super::read(&args.mesh, &mut steps)?;
+    let index = SurfaceIndex::new(&mesh);
+    let set = landmarks_for(&args.mesh, &mesh, &index, &args.landmarks)?;
+    let method = geodesic_method(args.method);
+    let (result, seconds) = steps.run("measuring", || {
+        measure::measure(&mesh, &index, &set, &pairs, &method)
+    });
+    let measurements = result?;
+    let regions = if args.regions {
+        let (r, _) = steps.run("measuring regions", || {
+            measure::measure_regions(&mesh, &index, &set, &measure::default_regions(), &method)
+        });
+        Some(r?)
+    } else {
+        None
+    };
+    let report = json!({
+        "method": method.name(),
+        "units": set.units.name(),
+        "pairs": measurements,
+        "regions": regions,
+        "seconds": seconds,
+    });
+    if let Some(out) = &args.output {
+        let text = match kind(out)? {
+            Kind::Csv => csv(&measurements)?,
+            Kind::Json => serde_json::to_string_pretty(&report)? + "\n",
+        };
+        io::atomic::write(out, text.as_bytes())?;
+    }
+    drop(steps);
+    if args.json {
+        return output::print_json(&report);
+    }
+    output::print(&text(
+        &measurements,
+        regions.as_deref(),
+        set.units.name(),
+        &args,
+    )?)
+}
+
+fn number(x: Option<f64>) -> String {
+    x.map_or(String::new(), |v| format!("{v}"))
+}
+
+/// `pair,from,to,geodesic,euclidean,path_length,status`; empty cells where not measured.
+fn csv(measurements: &[Measurement]) -> Result<String> {
+    let mut s = String::from("pair,from,to,geodesic,euclidean,path_length,status\n");
+    for m in measurements {
+        writeln!(
+            s,
+            "{},{},{},{},{},{},{}",
+            m.pair,
+            m.from,
+            m.to,
+            number(m.geodesic),
+            number(m.euclidean),
+            number(m.path_length),
+            m.status.name()
+        )?;
+    }
+    Ok(s)
+}
+
+fn text(
+    measurements: &[Measurement],
+    regions: Option<&[RegionMeasurement]>,
+    units: &str,
+    args: &MeasureArgs,
+) -> Result<String> {
+    let mut s = String::new();
+    writeln!(
+        s,
+        "{:<24} {:<14} {:>10} {:>10}  ({units})",
+        "pair", "landmarks", "geodesic", "euclidean"
+    )?;
+    let f = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.2}"));
+    for m in measurements {
+        let status = match m.status {
+            measure::Status::Ok => String::new(),
+            measure::Status::Missing => format!("  missing {}", m.missing.join(", ")),
+            measure::Status::Unreachable => "  unreachable".to_string(),
+        };
+        writeln!(
+            s,
+            "{:<24} {:<14} {:>10} {:>10}{status}",
+            m.pair,
+            format!("{}-{}", m.from, m.to),
+            f(m.geodesic),
+            f(m.euclidean)
+        )?;
+    }
+    for r in regions.unwrap_or_default() {
+        for (side, d) in [("r", &r.right), ("l", &r.left)] {
+            match d {
+                Some(d) => writeln!(
+                    s,
+                    "region {}_{side}: area {:.2}  volume {:.2}{}",
+                    r.name,
+                    d.area,
+                    d.volume,
+                    if d.truncated { "  (truncated)" } else { "" }
+                )?,
+                None => writeln!(s, "region {}_{side}: missing {}", r.name, r.missing.join(", "))?,
+            }
+        }
+    }
+    if let Some(out) = &args.output {
+        writeln!(s, "wrote {}", out.display())?;
+    }
+    Ok(s)
+}
