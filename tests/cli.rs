@@ -569,7 +569,11 @@ fn measure_writes_the_documented_csv_and_json() {
     let dir = tempfile::tempdir().unwrap();
     let (mesh, landmarks) = synthetic_face(dir.path(), "face", &[]);
     let csv = dir.path().join("m.csv");
-    let (m, l, c) = (mesh.to_str().unwrap(), landmarks.to_str().unwrap(), csv.to_str().unwrap());
+    let (m, l, c) = (
+        mesh.to_str().unwrap(),
+        landmarks.to_str().unwrap(),
+        csv.to_str().unwrap(),
+    );
     let o = trimetric(&["measure", m, "--landmarks", l, "-o", c]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(&csv).unwrap();
@@ -588,7 +592,19 @@ fn measure_writes_the_documented_csv_and_json() {
     let width = rows.iter().find(|r| r[0] == "mouth_width").unwrap();
     assert_eq!((width[1], width[2]), ("ch_r", "ch_l"));
 
-    let o = trimetric(&["measure", m, "--landmarks", l, "--json", "--method", "edge", "--pair", "w=ch_r:ch_l", "--pair", "n:gn"]);
+    let o = trimetric(&[
+        "measure",
+        m,
+        "--landmarks",
+        l,
+        "--json",
+        "--method",
+        "edge",
+        "--pair",
+        "w=ch_r:ch_l",
+        "--pair",
+        "n:gn",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["method"], "edge");
@@ -603,7 +619,15 @@ fn measure_writes_the_documented_csv_and_json() {
     }
 
     // A missing landmark is reported, not dropped.
-    let o = trimetric(&["measure", m, "--landmarks", l, "--json", "--pair", "ch_r:xx"]);
+    let o = trimetric(&[
+        "measure",
+        m,
+        "--landmarks",
+        l,
+        "--json",
+        "--pair",
+        "ch_r:xx",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["pairs"][0]["status"], "missing");
@@ -635,11 +659,25 @@ fn symmetry_reports_the_documented_keys_and_finds_a_bump() {
         v
     };
     let symmetric = run(&mesh, &landmarks);
-    for key in ["symmetry_index", "rms_mm", "pairs", "regions", "worst", "components", "weights"] {
+    for key in [
+        "symmetry_index",
+        "rms_mm",
+        "pairs",
+        "regions",
+        "worst",
+        "components",
+        "weights",
+    ] {
         assert!(symmetric.get(key).is_some(), "missing {key}");
     }
     for p in symmetric["pairs"].as_array().unwrap() {
-        for key in ["left", "right", "left_mm", "right_mm", "relative_difference"] {
+        for key in [
+            "left",
+            "right",
+            "left_mm",
+            "right_mm",
+            "relative_difference",
+        ] {
             assert!(p.get(key).is_some(), "missing pair key {key}");
         }
     }
@@ -648,7 +686,10 @@ fn symmetry_reports_the_documented_keys_and_finds_a_bump() {
     assert!(symmetric["rms_mm"].as_f64().unwrap() < 1e-6);
     let (_, attributes) = trimetric::io::read_with_attributes(&map).unwrap();
     let values = attributes.scalar("asymmetry").unwrap();
-    assert!(values.iter().filter(|v| v.is_finite()).all(|v| v.abs() < 1e-6));
+    assert!(values
+        .iter()
+        .filter(|v| v.is_finite())
+        .all(|v| v.abs() < 1e-6));
 
     let bump = run(&bumped, &bumped_landmarks);
     assert!(bump["symmetry_index"].as_f64().unwrap() > 1e-3);
@@ -666,8 +707,17 @@ fn symmetry_reports_the_documented_keys_and_finds_a_bump() {
     assert!(max > 0.8 && max < 1.2, "{max}");
 
     // Text output names the side.
-    let o = trimetric(&["symmetry", bumped.to_str().unwrap(), "--landmarks", bumped_landmarks.to_str().unwrap()]);
-    assert!(stdout(&o).contains("the left side stands out"), "{}", stdout(&o));
+    let o = trimetric(&[
+        "symmetry",
+        bumped.to_str().unwrap(),
+        "--landmarks",
+        bumped_landmarks.to_str().unwrap(),
+    ]);
+    assert!(
+        stdout(&o).contains("the left side stands out"),
+        "{}",
+        stdout(&o)
+    );
 }
 
 #[test]
@@ -681,16 +731,83 @@ fn face_commands_fail_clearly_and_write_nothing() {
     let out = dir.path().join("out.json");
     let csv = dir.path().join("out.csv");
     let map = dir.path().join("map.ply");
-    let (o_json, o_csv, o_map) = (out.to_str().unwrap(), csv.to_str().unwrap(), map.to_str().unwrap());
+    let (o_json, o_csv, o_map) = (
+        out.to_str().unwrap(),
+        csv.to_str().unwrap(),
+        map.to_str().unwrap(),
+    );
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["measure", m, "-o", o_csv], "--landmarks"),
-        (vec!["symmetry", m, "-o", o_json, "--map-out", o_map], "--landmarks"),
-        (vec!["measure", m, "--landmarks", bad.to_str().unwrap(), "-o", o_csv], "bad.json"),
-        (vec!["symmetry", m, "--landmarks", bad.to_str().unwrap(), "-o", o_json], "bad.json"),
-        (vec!["symmetry", m, "--landmarks", absent.to_str().unwrap(), "-o", o_json], "absent.json"),
-        (vec!["measure", m, "--landmarks", absent.to_str().unwrap(), "-o", "x.txt"], "x.txt"),
-        (vec!["symmetry", m, "--landmarks", absent.to_str().unwrap(), "--map-out", "m.obj"], "m.obj"),
-        (vec!["measure", m, "--landmarks", absent.to_str().unwrap(), "--pair", "nonsense"], "nonsense"),
+        (
+            vec!["symmetry", m, "-o", o_json, "--map-out", o_map],
+            "--landmarks",
+        ),
+        (
+            vec![
+                "measure",
+                m,
+                "--landmarks",
+                bad.to_str().unwrap(),
+                "-o",
+                o_csv,
+            ],
+            "bad.json",
+        ),
+        (
+            vec![
+                "symmetry",
+                m,
+                "--landmarks",
+                bad.to_str().unwrap(),
+                "-o",
+                o_json,
+            ],
+            "bad.json",
+        ),
+        (
+            vec![
+                "symmetry",
+                m,
+                "--landmarks",
+                absent.to_str().unwrap(),
+                "-o",
+                o_json,
+            ],
+            "absent.json",
+        ),
+        (
+            vec![
+                "measure",
+                m,
+                "--landmarks",
+                absent.to_str().unwrap(),
+                "-o",
+                "x.txt",
+            ],
+            "x.txt",
+        ),
+        (
+            vec![
+                "symmetry",
+                m,
+                "--landmarks",
+                absent.to_str().unwrap(),
+                "--map-out",
+                "m.obj",
+            ],
+            "m.obj",
+        ),
+        (
+            vec![
+                "measure",
+                m,
+                "--landmarks",
+                absent.to_str().unwrap(),
+                "--pair",
+                "nonsense",
+            ],
+            "nonsense",
+        ),
     ];
     for (args, needle) in cases {
         let o = trimetric(&args);

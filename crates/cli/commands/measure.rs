@@ -30,7 +30,10 @@ fn kind(path: &Path) -> Result<Kind> {
     {
         Some("csv") => Ok(Kind::Csv),
         Some("json") => Ok(Kind::Json),
-        _ => bail!("{}: measurements are written as .csv or .json", path.display()),
+        _ => bail!(
+            "{}: measurements are written as .csv or .json",
+            path.display()
+        ),
     }
 }
 
@@ -155,7 +158,12 @@ fn text(
                     d.volume,
                     if d.truncated { "  (truncated)" } else { "" }
                 )?,
-                None => writeln!(s, "region {}_{side}: missing {}", r.name, r.missing.join(", "))?,
+                None => writeln!(
+                    s,
+                    "region {}_{side}: missing {}",
+                    r.name,
+                    r.missing.join(", ")
+                )?,
             }
         }
     }

@@ -6,8 +6,8 @@ use std::path::Path;
 use anyhow::{bail, Result};
 use trimetric::face::synthetic::{Bump, SyntheticFace};
 use trimetric::io::{self, ScalarProperty, VertexAttributes};
-use trimetric::spatial::SurfaceIndex;
 use trimetric::shapes::{self, AnalyticSurface, Layout, NoiseLevel, Truth};
+use trimetric::spatial::SurfaceIndex;
 use trimetric::TriMesh;
 
 use crate::cli::{ShapeArgs, ShapeKind};
@@ -107,8 +107,12 @@ fn face(args: &ShapeArgs, mut steps: Steps) -> Result<()> {
                 .map(|x| x.trim().parse::<f64>())
                 .collect::<Result<_, _>>()
                 .ok()
-                .filter(|v: &Vec<f64>| v.len() == 4 && v.iter().all(|x| x.is_finite()) && v[3] > 0.0)
-                .ok_or_else(|| anyhow::anyhow!("--bump '{b}': expected x,y,height,sigma with sigma > 0"))?;
+                .filter(|v: &Vec<f64>| {
+                    v.len() == 4 && v.iter().all(|x| x.is_finite()) && v[3] > 0.0
+                })
+                .ok_or_else(|| {
+                    anyhow::anyhow!("--bump '{b}': expected x,y,height,sigma with sigma > 0")
+                })?;
             Ok(Bump {
                 centre: [v[0], v[1]],
                 height: v[2],
@@ -119,7 +123,10 @@ fn face(args: &ShapeArgs, mut steps: Steps) -> Result<()> {
     if let Some(l) = &args.landmarks_out {
         io::atomic::refuse_overwrite(l, &[&args.out.output])?;
         if l == &args.out.output {
-            bail!("{}: the mesh and the landmarks need different files", l.display());
+            bail!(
+                "{}: the mesh and the landmarks need different files",
+                l.display()
+            );
         }
     }
     let spec = SyntheticFace {

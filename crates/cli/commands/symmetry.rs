@@ -30,7 +30,10 @@ pub fn run(args: SymmetryArgs, mut steps: Steps) -> Result<()> {
         }
     }
     if !(args.cutoff.is_finite() && args.cutoff > 0.0) {
-        bail!("--cutoff must be a positive number of mm, got {}", args.cutoff);
+        bail!(
+            "--cutoff must be a positive number of mm, got {}",
+            args.cutoff
+        );
     }
     let weights = match &args.weights {
         Some(spec) => Weights::default().with(spec)?,
@@ -39,7 +42,9 @@ pub fn run(args: SymmetryArgs, mut steps: Steps) -> Result<()> {
     let (mesh, _, _) = super::read(&args.mesh, &mut steps)?;
     let index = SurfaceIndex::new(&mesh);
     let set = landmarks_for(&args.mesh, &mesh, &index, &args.landmarks)?;
-    let plane = symmetry::plane_for(&set)?;
+    let source = args.landmarks.landmarks.as_deref().unwrap_or(&args.mesh);
+    let plane =
+        symmetry::plane_for(&set).map_err(|e| anyhow::anyhow!("{}: {e}", source.display()))?;
     let options = SymmetryOptions {
         method: geodesic_method(args.method),
         weights,
@@ -146,7 +151,10 @@ fn text(r: &SymmetryReport, args: &SymmetryArgs) -> Result<String> {
             mm(p.left_mm),
             mm(p.right_mm),
             p.relative_difference
-                .map_or(format!("({})", p.status.name()), |d| format!("{:.2}%", 100.0 * d))
+                .map_or(format!("({})", p.status.name()), |d| format!(
+                    "{:.2}%",
+                    100.0 * d
+                ))
         )?;
     }
     for g in &r.regions {

@@ -51,6 +51,16 @@ fn the_synthetic_face_is_exactly_mirror_symmetric() {
 
 #[test]
 fn a_symmetric_face_has_a_zero_index_and_map() {
+    // The landmarks lie exactly on the mesh: snapping does not move them.
+    let spec = SyntheticFace::default();
+    let (_, _, set) = face(&spec, true);
+    for (name, x, y) in trimetric::face::synthetic::LANDMARKS {
+        let p = set.position(name).unwrap();
+        assert!(
+            (p - Vec3::new(x, y, spec.mesh_height(x, y))).norm() < 1e-9,
+            "{name}"
+        );
+    }
     for with_plane in [true, false] {
         let r = report(&SyntheticFace::default(), with_plane);
         eprintln!(
@@ -59,7 +69,12 @@ fn a_symmetric_face_has_a_zero_index_and_map() {
             r.symmetry_index, r.rms_mm, r.max_mm, r.components
         );
         assert!(r.symmetry_index < 1e-6, "{}", r.symmetry_index);
-        assert!(r.rms_mm < 1e-6 && r.max_mm < 1e-6, "{} {}", r.rms_mm, r.max_mm);
+        assert!(
+            r.rms_mm < 1e-6 && r.max_mm < 1e-6,
+            "{} {}",
+            r.rms_mm,
+            r.max_mm
+        );
         for p in &r.pairs {
             assert_eq!(p.status, Status::Ok, "{}", p.name);
             assert!(p.relative_difference.unwrap() < 1e-6, "{p:?}");
@@ -70,7 +85,11 @@ fn a_symmetric_face_has_a_zero_index_and_map() {
             assert!(g.curvedness_difference.unwrap() < 1e-6, "{g:?}");
         }
         // Only the boundary, whose mirror lands on the boundary, is left out.
-        assert!(r.excluded_vertices < 2 * (141 + 201), "{}", r.excluded_vertices);
+        assert!(
+            r.excluded_vertices < 2 * (141 + 201),
+            "{}",
+            r.excluded_vertices
+        );
     }
 }
 
@@ -104,7 +123,11 @@ fn the_index_grows_with_the_size_of_a_cheek_bump_and_finds_it() {
             worst.region,
             r.components
         );
-        assert!(r.symmetry_index > last, "{height}: {} <= {last}", r.symmetry_index);
+        assert!(
+            r.symmetry_index > last,
+            "{height}: {} <= {last}",
+            r.symmetry_index
+        );
         last = r.symmetry_index;
         assert_eq!(worst.side, Side::Left);
         assert_eq!(worst.region.as_deref(), Some("cheek_l"));
@@ -130,6 +153,7 @@ fn a_one_sided_stretch_lengthens_the_left_distances() {
     let mut last = 0.0;
     for stretch in [0.01, 0.02, 0.04] {
         let spec = SyntheticFace {
+            step: 2.0,
             left_stretch: stretch,
             ..SyntheticFace::default()
         };
@@ -143,6 +167,53 @@ fn a_one_sided_stretch_lengthens_the_left_distances() {
         let ex_ch = r.pairs.iter().find(|p| p.name == "ex_ch").unwrap();
         assert_eq!(ex_ch.longer, Some(Side::Left));
     }
+}
+
+#[test]
+fn the_index_is_invariant_to_a_rigid_motion() {
+    let spec = SyntheticFace {
+        step: 2.0,
+        ..bumped(2.0)
+    };
+    let (mesh, index, set) = face(&spec, false);
+    let options = SymmetryOptions::default();
+    let plane = symmetry::plane_for(&set).unwrap();
+    let before = symmetry::symmetry(&mesh, &index, &set, &plane, &options).unwrap();
+    // Rotation by 0.7 rad about a skew axis (Rodrigues), then a translation.
+    let k = Vec3::new(0.3, -0.5, 0.8).normalized().unwrap();
+    let (sin, cos) = 0.7f64.sin_cos();
+    let motion = |p: Vec3| {
+        p * cos + k.cross(p) * sin + k * (k.dot(p) * (1.0 - cos)) + Vec3::new(12.0, -40.0, 300.0)
+    };
+    let (positions, faces) = mesh.clone().into_parts();
+    let moved = TriMesh::new(positions.into_iter().map(motion).collect(), faces).unwrap();
+    let moved_index = SurfaceIndex::new(&moved);
+    let mut moved_set = set.clone();
+    for l in moved_set.landmarks.values_mut() {
+        l.position = motion(l.position);
+    }
+    moved_set.snap(&moved, &moved_index).unwrap();
+    let plane = symmetry::plane_for(&moved_set).unwrap();
+    let after = symmetry::symmetry(&moved, &moved_index, &moved_set, &plane, &options).unwrap();
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-6 * a.abs().max(b.abs()).max(1e-9);
+    assert!(
+        close(before.symmetry_index, after.symmetry_index),
+        "{} {}",
+        before.symmetry_index,
+        after.symmetry_index
+    );
+    assert!(close(before.rms_mm, after.rms_mm));
+    for (a, b) in before.pairs.iter().zip(&after.pairs) {
+        assert!(close(a.left_mm.unwrap(), b.left_mm.unwrap()), "{}", a.name);
+        assert!(
+            close(a.right_mm.unwrap(), b.right_mm.unwrap()),
+            "{}",
+            a.name
+        );
+    }
+    let (wa, wb) = (before.worst.unwrap(), after.worst.unwrap());
+    assert_eq!((wa.side, wa.region), (wb.side, wb.region));
+    assert!((motion(wa.position) - wb.position).norm() < 1e-9);
 }
 
 #[test]
@@ -160,7 +231,11 @@ fn measurements_cover_the_default_pairs_and_report_missing_ones() {
             continue;
         }
         assert_eq!(x.status, Status::Ok, "{}", x.pair);
-        let (g, e, l) = (x.geodesic.unwrap(), x.euclidean.unwrap(), x.path_length.unwrap());
+        let (g, e, l) = (
+            x.geodesic.unwrap(),
+            x.euclidean.unwrap(),
+            x.path_length.unwrap(),
+        );
         assert!(g >= e - 1e-9, "{}: {g} < {e}", x.pair);
         assert!((l - g).abs() < 1e-6 * g, "{}: {l} vs {g}", x.pair);
         let from = set.position(&x.from).unwrap();
@@ -214,8 +289,14 @@ fn landmarks_on_different_pieces_are_unreachable() {
         };
         set.landmarks.insert(name.into(), l);
     }
-    let m = measure::measure(&mesh, &index, &set, &[Pair::new("ab", "a", "b")], &Method::Exact)
-        .unwrap();
+    let m = measure::measure(
+        &mesh,
+        &index,
+        &set,
+        &[Pair::new("ab", "a", "b")],
+        &Method::Exact,
+    )
+    .unwrap();
     assert_eq!(m[0].status, Status::Unreachable);
     assert!(m[0].geodesic.is_none() && m[0].euclidean.is_some());
 }

@@ -561,10 +561,8 @@ pub fn geodesic_disc(
             fans.push(p);
         }
     }
-    let truncated = (0..sub.vertex_count() as u32).any(|v| {
-        d[v as usize] < radius
-            && conn.is_boundary_vertex(old_id[v as usize])
-    });
+    let truncated = (0..sub.vertex_count() as u32)
+        .any(|v| d[v as usize] < radius && conn.is_boundary_vertex(old_id[v as usize]));
     let base = if rim_len > 0.0 {
         rim_sum * (1.0 / rim_len)
     } else {
@@ -634,8 +632,14 @@ mod tests {
     fn a_flat_disc_has_the_area_of_a_circle_and_no_volume() {
         let mesh = crate::shapes::plane_grid(80, 80, 40.0, 40.0);
         let index = SurfaceIndex::new(&mesh);
-        let disc = geodesic_disc(&mesh, &index, Vec3::new(0.1, 0.0, 0.0), 10.0, &Method::Exact)
-            .unwrap();
+        let disc = geodesic_disc(
+            &mesh,
+            &index,
+            Vec3::new(0.1, 0.0, 0.0),
+            10.0,
+            &Method::Exact,
+        )
+        .unwrap();
         let circle = std::f64::consts::PI * 100.0;
         assert!((disc.area - circle).abs() < 0.01 * circle, "{}", disc.area);
         assert!(disc.volume.abs() < 1e-9);

@@ -47,8 +47,7 @@ use crate::curvature::{self, CurvatureField, QuadricOptions};
 use crate::error::{Error, Result};
 use crate::face::landmark::LandmarkSet;
 use crate::face::measure::{
-    self, default_bilateral_pairs, default_regions, BilateralPair, Disc, Pair,
-    RegionSpec, Status,
+    self, default_bilateral_pairs, default_regions, BilateralPair, Disc, Pair, RegionSpec, Status,
 };
 use crate::face::plane::Plane;
 use crate::geodesic::Method;
@@ -410,7 +409,11 @@ pub fn asymmetry_map(
     }
     AsymmetryMap {
         values,
-        rms: if weight > 0.0 { (sum / weight).sqrt() } else { 0.0 },
+        rms: if weight > 0.0 {
+            (sum / weight).sqrt()
+        } else {
+            0.0
+        },
         max_abs,
         mapped,
     }
@@ -464,7 +467,11 @@ pub fn symmetry(
         .zip(measured.chunks(2))
         .map(|(b, m)| {
             let (l, r) = (&m[0], &m[1]);
-            let status = if l.status == Status::Ok { r.status } else { l.status };
+            let status = if l.status == Status::Ok {
+                r.status
+            } else {
+                l.status
+            };
             let (left_mm, right_mm) = (l.geodesic.map(|d| d * mm), r.geodesic.map(|d| d * mm));
             let both = left_mm.zip(right_mm);
             PairAsymmetry {
@@ -530,15 +537,10 @@ pub fn symmetry(
         })
         .collect();
     // Components and the index.
-    let scale = mean(
-        pairs
-            .iter()
-            .flat_map(|p| [p.left_mm, p.right_mm])
-            .flatten(),
-    )
-    .filter(|s| *s > 0.0)
-    .or_else(|| mesh.bounding_box().map(|b| b.diagonal() * mm))
-    .filter(|s| *s > 0.0);
+    let scale = mean(pairs.iter().flat_map(|p| [p.left_mm, p.right_mm]).flatten())
+        .filter(|s| *s > 0.0)
+        .or_else(|| mesh.bounding_box().map(|b| b.diagonal() * mm))
+        .filter(|s| *s > 0.0);
     let over = |f: fn(&RegionAsymmetry) -> Option<f64>| mean(regions.iter().filter_map(f));
     let components = Components {
         distances: mean(pairs.iter().filter_map(|p| p.relative_difference)),

@@ -76,7 +76,9 @@ pub const LANDMARKS: [(&str, f64, f64); 18] = [
 
 /// Height of the symmetric face at `(ax, y)`, `ax = |x|`.
 pub fn base_height(ax: f64, y: f64) -> f64 {
-    let g = |dx: f64, dy: f64, sx: f64, sy: f64| (-(dx * dx) / (2.0 * sx * sx) - (dy * dy) / (2.0 * sy * sy)).exp();
+    let g = |dx: f64, dy: f64, sx: f64, sy: f64| {
+        (-(dx * dx) / (2.0 * sx * sx) - (dy * dy) / (2.0 * sy * sy)).exp()
+    };
     let e = 1.0 - (ax / 110.0).powi(2) - (y / 150.0).powi(2);
     let base = 70.0 * e.max(0.0).sqrt();
     let nose = 20.0 * g(ax, y - 12.0, 7.0, 16.0);
@@ -145,12 +147,22 @@ impl SyntheticFace {
     /// exactly on mirrored points (a point above the smooth surface would snap to either of
     /// two mirrored closest points where the mesh is concave across the midline).
     pub fn mesh_height(&self, x: f64, y: f64) -> f64 {
-        let sx = if x > 0.0 { 1.0 + self.left_stretch } else { 1.0 };
+        let sx = if x > 0.0 {
+            1.0 + self.left_stretch
+        } else {
+            1.0
+        };
         let (gx, gy) = (x / (self.step * sx), y / self.step);
         let (i, j) = (gx.floor(), gy.floor());
         let (u, v) = (gx - i, gy - j);
         let node = |a: f64, b: f64| {
-            let nx = a * self.step * if a > 0.0 { 1.0 + self.left_stretch } else { 1.0 };
+            let nx = a
+                * self.step
+                * if a > 0.0 {
+                    1.0 + self.left_stretch
+                } else {
+                    1.0
+                };
             self.height(nx, b * self.step)
         };
         let (z00, z10, z11, z01) = (
@@ -178,7 +190,11 @@ impl SyntheticFace {
     pub fn landmarks(&self, mesh: &TriMesh, index: &SurfaceIndex, with_plane: bool) -> LandmarkSet {
         let mut landmarks = BTreeMap::new();
         for (name, x, y) in LANDMARKS {
-            let x = if x > 0.0 { x * (1.0 + self.left_stretch) } else { x };
+            let x = if x > 0.0 {
+                x * (1.0 + self.left_stretch)
+            } else {
+                x
+            };
             let position = Vec3::new(x, y, self.mesh_height(x, y));
             landmarks.insert(
                 name.to_string(),
@@ -197,7 +213,8 @@ impl SyntheticFace {
                 .then(|| Plane::new(Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0)))
                 .flatten(),
         };
-        set.snap(mesh, index).expect("the face has faces and finite landmarks");
+        set.snap(mesh, index)
+            .expect("the face has faces and finite landmarks");
         set
     }
 }
