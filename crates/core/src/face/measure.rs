@@ -544,7 +544,7 @@ pub fn geodesic_disc(
             .collect();
         if rim.len() == 2 {
             let len = rim[0].distance(rim[1]);
-            rim_sum = rim_sum + (rim[0] + rim[1]) * (0.5 * len);
+            rim_sum += (rim[0] + rim[1]) * (0.5 * len);
             rim_len += len;
         }
         for k in 1..polygon.len().saturating_sub(1) {
@@ -553,7 +553,7 @@ pub fn geodesic_disc(
             let av = (p[1] - p[0]).cross(p[2] - p[0]) * 0.5;
             let a = av.norm();
             area += a;
-            normal_sum = normal_sum + av;
+            normal_sum += av;
             for (j, &v) in tri.iter().enumerate() {
                 *weights.entry(old_id[v as usize]).or_default() +=
                     a * (b0[j] + b1[j] + b2[j]) / 3.0;

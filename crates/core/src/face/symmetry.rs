@@ -55,6 +55,9 @@ use crate::math::Vec3;
 use crate::mesh::TriMesh;
 use crate::spatial::SurfaceIndex;
 
+/// Mean asymmetry differences up to this (mm) name no protruding side.
+pub const SAME_MM: f64 = 1e-6;
+
 /// Weights of the Symmetry Index components (see the module documentation).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Weights {
@@ -231,7 +234,8 @@ pub struct RegionAsymmetry {
     pub curvedness_difference: Option<f64>,
     /// Half the mean shape index difference.
     pub shape_index_difference: Option<f64>,
-    /// The side whose disc stands out more (larger mean asymmetry map value).
+    /// The side whose disc stands out more (larger mean asymmetry map value; none when the
+    /// means differ by at most [`SAME_MM`]).
     pub protruding: Option<Side>,
     /// Landmarks of the region that are not in the set.
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -334,7 +338,7 @@ pub fn fit_plane(set: &LandmarkSet) -> Result<Plane> {
         if let Some(base) = name.strip_suffix("_l") {
             if let Some(r) = set.position(&format!("{base}_r")) {
                 if let Some(d) = (l.position - r).normalized() {
-                    direction = direction + d;
+                    direction += d;
                     points.push((l.position + r) * 0.5);
                 }
             }
@@ -524,6 +528,9 @@ pub fn symmetry(
                 }),
                 protruding: both.and_then(|(l, r)| {
                     let (a, b) = (l.mean_asymmetry_mm?, r.mean_asymmetry_mm?);
+                    if (a - b).abs() <= SAME_MM {
+                        return None;
+                    }
                     match a.partial_cmp(&b)? {
                         std::cmp::Ordering::Greater => Some(Side::Left),
                         std::cmp::Ordering::Less => Some(Side::Right),
