@@ -1,13 +1,11 @@
 //! `trimetric landmarks`: automatic face landmarks, frame and mid-sagittal plane.
 
 use std::fmt::Write as _;
-use std::path::Path;
 use std::time::Instant;
 
 use anyhow::Result;
 use serde_json::json;
-use trimetric::face::{self, DetectOptions, FaceAnalysis, LandmarkSet, Units, LANDMARK_NAMES};
-use trimetric::spatial::SurfaceIndex;
+use trimetric::face::{self, DetectOptions, FaceAnalysis, Units, LANDMARK_NAMES};
 use trimetric::{io, TriMesh};
 
 use crate::cli::LandmarksArgs;
@@ -52,25 +50,7 @@ pub fn detect(mesh: &TriMesh, units: Units, steps: &mut Steps) -> Result<FaceAna
         .0?)
 }
 
-/// The landmarks from `file` (snapped to the surface) when given, else detected.
-pub fn landmarks_for(
-    mesh: &TriMesh,
-    file: Option<&Path>,
-    units: Units,
-    steps: &mut Steps,
-) -> Result<LandmarkSet> {
-    let Some(path) = file else {
-        let analysis = detect(mesh, units, steps)?;
-        warn(&analysis.warnings);
-        return Ok(analysis.landmarks);
-    };
-    let mut set = LandmarkSet::load(path)?;
-    set.snap(mesh, &SurfaceIndex::new(mesh))
-        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-    Ok(set)
-}
-
-fn warn(warnings: &[String]) {
+pub fn warn(warnings: &[String]) {
     for w in warnings {
         eprintln!("warning: {w}");
     }

@@ -3,13 +3,16 @@
 mod convert;
 mod curvature;
 mod demo;
+mod face;
 mod geodesic;
 mod info;
 mod krige;
 mod landmarks;
+mod measure;
 mod regions;
 mod repair;
 mod shape;
+mod symmetry;
 
 use std::path::Path;
 
@@ -34,6 +37,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Krige(a) => krige::run(a, steps),
         Command::Landmarks(a) => landmarks::run(a, steps),
         Command::Regions(a) => regions::run(a, steps),
+        Command::Measure(a) => measure::run(a, steps),
+        Command::Symmetry(a) => symmetry::run(a, steps),
     }
 }
 

@@ -21,6 +21,7 @@ use rayon::prelude::*;
 
 use crate::error::{Error, Result};
 use crate::face::cloud::Cloud;
+use crate::face::landmark::Units;
 use crate::face::plane::Plane;
 use crate::math::Vec3;
 use crate::mesh::TriMesh;
@@ -113,18 +114,19 @@ impl MirrorOptions {
 
 /// Refines `initial` into the mirror plane of the whole surface by trimmed mirror ICP: reflect
 /// surface samples, match each to the closest surface point, re-fit the plane to the matches
-/// (normal along the matched pairs' differences, through their midpoints), repeat. Assumes mm
-/// units for the sampling (2 mm) and the cut-off (10 mm); see [`refine_mirror_plane_with`].
+/// (point-to-plane Gauss–Newton steps on the matches), repeat. The surface is sampled every 2 mm and matches farther than 10 mm are ignored, in the
+/// scan's `units`; see [`refine_mirror_plane_with`] for other choices.
 ///
 /// ```
-/// use trimetric::{face::{frame::refine_mirror_plane, Plane}, spatial::SurfaceIndex, Vec3};
+/// use trimetric::{face::{frame::refine_mirror_plane, Plane, Units}, spatial::SurfaceIndex, Vec3};
 /// use trimetric::shapes::{AnalyticSurface, Layout};
 /// // An ellipsoid is mirror-symmetric about x = 0; start 10° off and 3 mm aside.
 /// let ellipsoid = AnalyticSurface::Ellipsoid { a: 60.0, b: 80.0, c: 40.0 };
 /// let mesh = ellipsoid.mesh(20_000, Layout::Regular).mesh;
 /// let index = SurfaceIndex::new(&mesh);
 /// let tilted = Vec3::new(1.0, 10f64.to_radians().tan(), 0.0);
-/// let fit = refine_mirror_plane(&mesh, &index, Plane::new(Vec3::new(3.0, 0.0, 0.0), tilted).unwrap()).unwrap();
+/// let initial = Plane::new(Vec3::new(3.0, 0.0, 0.0), tilted).unwrap();
+/// let fit = refine_mirror_plane(&mesh, &index, initial, Units::Mm).unwrap();
 /// assert!(fit.plane.normal.x.abs() > 0.9999, "{:?}", fit.plane);
 /// assert!(fit.plane.signed_distance(Vec3::ZERO).abs() < 0.1);
 /// ```
@@ -132,15 +134,12 @@ pub fn refine_mirror_plane(
     mesh: &TriMesh,
     index: &SurfaceIndex,
     initial: Plane,
+    units: Units,
 ) -> Result<MirrorFit> {
-    let cloud = Cloud::new(mesh, SPACING, SPACING);
-    refine_mirror_plane_with(
-        mesh,
-        index,
-        &cloud.points,
-        initial,
-        &MirrorOptions::for_units(1.0),
-    )
+    let spacing = SPACING / units.millimetres();
+    let cloud = Cloud::new(mesh, spacing, spacing);
+    let options = MirrorOptions::for_units(units.millimetres());
+    refine_mirror_plane_with(mesh, index, &cloud.points, initial, &options)
 }
 
 /// [`refine_mirror_plane`] over the given sample points, with explicit options.

@@ -5,12 +5,19 @@
 //! - [`frame`]: [`FaceFrame`] and mirror-plane registration ([`frame::refine_mirror_plane`]).
 //! - [`detect`]: automatic landmarks ([`detect_landmarks`]).
 //! - [`landmark`]: [`Landmark`], [`LandmarkSet`] and its JSON file format, [`Units`].
+//! - [`measure`]: geodesic and straight-line distances between landmark pairs, left/right
+//!   region areas and volumes.
+//! - [`symmetry`]: the Symmetry Index and the per-vertex asymmetry map.
+//! - [`synthetic`]: an exactly mirror-symmetric synthetic face for tests.
 
 mod cloud;
 pub mod detect;
 pub mod frame;
 pub mod landmark;
+pub mod measure;
 pub mod plane;
+pub mod symmetry;
+pub mod synthetic;
 
 pub use detect::{detect_landmarks, DetectOptions, FaceAnalysis, LANDMARK_NAMES};
 pub use frame::{FaceFrame, MirrorFit};
