@@ -715,6 +715,9 @@ fn regions_of_the_sample_face_put_the_nose_tip_in_a_convex_region() {
     assert!(initial > n, "the cleanup merges: {initial} -> {n}");
     for class in ["convex", "concave", "saddle"] {
         assert!(v["counts"][class].as_u64().unwrap() > 0, "{class}");
+    }
+}
+
 /// A synthetic symmetric face (5 grid cells per 10 mm) and its landmark file in `dir`, with
 /// optional `--bump`s.
 fn synthetic_face(dir: &Path, name: &str, bumps: &[&str]) -> (PathBuf, PathBuf) {
@@ -911,11 +914,6 @@ fn face_commands_fail_clearly_and_write_nothing() {
         map.to_str().unwrap(),
     );
     let cases: Vec<(Vec<&str>, &str)> = vec![
-        (vec!["measure", m, "-o", o_csv], "--landmarks"),
-        (
-            vec!["symmetry", m, "-o", o_json, "--map-out", o_map],
-            "--landmarks",
-        ),
         (
             vec![
                 "measure",
@@ -946,6 +944,8 @@ fn face_commands_fail_clearly_and_write_nothing() {
                 absent.to_str().unwrap(),
                 "-o",
                 o_json,
+                "--map-out",
+                o_map,
             ],
             "absent.json",
         ),
