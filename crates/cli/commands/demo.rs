@@ -5,7 +5,8 @@
 //! `repair` would do, and measures geodesic distances from the most protruding point (the
 //! nose tip in this upright, z-forward frame) to the leftmost and rightmost points, along
 //! edges and with the paper's direction method, and estimates the principal curvatures
-//! (sections-fit) with the convex/concave/saddle decomposition; it grows as capabilities land.
+//! (sections-fit) with the convex/concave/saddle decomposition, then finds the face's
+//! landmarks, measures the Farkas distances and reports the Symmetry Index.
 
 use anyhow::Result;
 use serde::Serialize;
@@ -32,6 +33,44 @@ struct DemoJson<'a> {
     repair_would: &'a [Action],
     geodesics: &'a [Measurement],
     curvature: &'a Shape,
+    face: &'a Face,
+}
+
+/// The face chain on the sample: landmarks, Farkas measurements, Symmetry Index.
+#[derive(Serialize)]
+struct Face {
+    landmarks: trimetric::face::LandmarkSet,
+    measurements: Vec<trimetric::face::measure::Measurement>,
+    symmetry_index: f64,
+    asymmetry_rms_mm: f64,
+    worst: Option<trimetric::face::symmetry::Worst>,
+    seconds: f64,
+}
+
+/// Landmarks, the default measurements (exact geodesics) and the Symmetry Index of `mesh`.
+fn face(mesh: &TriMesh) -> Result<Face> {
+    use trimetric::face::{self, measure, symmetry};
+    let started = std::time::Instant::now();
+    let analysis = face::detect_landmarks(mesh, &face::DetectOptions::default())?;
+    let index = trimetric::spatial::SurfaceIndex::new(mesh);
+    let set = analysis.landmarks;
+    let measurements = measure::measure(
+        mesh,
+        &index,
+        &set,
+        &measure::default_pairs(),
+        &Method::Exact,
+    )?;
+    let options = symmetry::SymmetryOptions::default();
+    let report = symmetry::symmetry(mesh, &index, &set, &analysis.frame.plane(), &options)?;
+    Ok(Face {
+        landmarks: set,
+        measurements,
+        symmetry_index: report.symmetry_index,
+        asymmetry_rms_mm: report.rms_mm,
+        worst: report.worst,
+        seconds: started.elapsed().as_secs_f64(),
+    })
 }
 
 /// Curvature of the sample: class counts and the nose tip's principal curvatures.
@@ -126,6 +165,8 @@ pub fn run(args: DemoArgs, mut steps: Steps) -> Result<()> {
     let geodesics = geodesics?;
     let (shape, _) = steps.run("estimating curvature", || shape(&mesh));
     let shape = shape?;
+    let (face, _) = steps.run("landmarks, measurements, symmetry", || face(&mesh));
+    let face = face?;
     drop(steps);
     if args.json {
         return output::print_json(&DemoJson {
@@ -134,6 +175,7 @@ pub fn run(args: DemoArgs, mut steps: Steps) -> Result<()> {
             repair_would: &fixed.actions,
             geodesics: &geodesics,
             curvature: &shape,
+            face: &face,
         });
     }
     let mut text = String::from("trimetric demo: validation report of the bundled face scan\n\n");
@@ -170,5 +212,49 @@ pub fn run(args: DemoArgs, mut steps: Steps) -> Result<()> {
             c.class(0.0).name()
         ));
     }
+    text.push_str(&face_text(&face));
     output::print(&text)
+}
+
+fn face_text(face: &Face) -> String {
+    let mut text = format!(
+        "\nface ({:.2} s): {} landmarks found, missing: {}\n",
+        face.seconds,
+        face.landmarks.landmarks.len(),
+        if face.landmarks.missing.is_empty() {
+            "none".to_string()
+        } else {
+            face.landmarks.missing.join(" ")
+        }
+    );
+    for name in [
+        "prn", "n", "sn", "en_r", "en_l", "ex_r", "ex_l", "ch_r", "ch_l",
+    ] {
+        if let Some(l) = face.landmarks.get(name) {
+            let p = l.position;
+            text.push_str(&format!(
+                "  {name:5} ({:7.2}, {:7.2}, {:7.2})  confidence {:.2}\n",
+                p.x, p.y, p.z, l.confidence
+            ));
+        }
+    }
+    text.push_str("measurements (mm, exact geodesic / straight line):\n");
+    for m in face.measurements.iter().take(10) {
+        if let (Some(g), Some(e)) = (m.geodesic, m.euclidean) {
+            text.push_str(&format!("  {:<28} {:7.2} / {:7.2}\n", m.pair, g, e));
+        }
+    }
+    text.push_str(&format!(
+        "Symmetry Index {:.4} (0 = symmetric); mirror distance RMS {:.3} mm\n",
+        face.symmetry_index, face.asymmetry_rms_mm
+    ));
+    if let Some(w) = &face.worst {
+        text.push_str(&format!(
+            "  largest asymmetry {:.2} mm on the {:?} side near {}\n",
+            w.asymmetry_mm,
+            w.side,
+            w.landmark.as_deref().unwrap_or("-")
+        ));
+    }
+    text
 }

@@ -5,6 +5,7 @@ mod connectivity;
 mod curvature_baselines;
 mod curvature_bench;
 mod curvature_sections;
+mod face_landmarks;
 mod face_symmetry;
 mod geodesic;
 mod io;

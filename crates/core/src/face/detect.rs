@@ -83,7 +83,14 @@ pub fn detect_landmarks(mesh: &TriMesh, options: &DetectOptions) -> Result<FaceA
         mesh.positions().iter().map(|&p| p * mm).collect(),
         mesh.faces().to_vec(),
     )?;
-    let warnings = unit_warnings(&scaled, options.units);
+    let warnings = unit_warnings(mesh, options.units);
+    if !warnings.is_empty() && cloud_too_small(&scaled) {
+        return Err(Error::InvalidInput(format!(
+            "face: the surface is too small for a face in {}: {}",
+            options.units.name(),
+            warnings.join("; ")
+        )));
+    }
     let index = SurfaceIndex::new(&scaled);
     let cloud = Cloud::new(&scaled, SPACING, PROTRUSION_RADIUS);
     if cloud.len() < 100 {
@@ -141,10 +148,13 @@ fn scale_frame(frame: FaceFrame, factor: f64) -> FaceFrame {
     }
 }
 
-/// A warning when the scan's size in millimetres does not fit a face or head (bounding-box
+/// A warning when the size of `mesh` (in `units`) does not fit a face or head (bounding-box
 /// diagonal outside 80–2500 mm), naming the units that would fit.
-fn unit_warnings(mesh_mm: &TriMesh, units: Units) -> Vec<String> {
-    let Some(diagonal) = mesh_mm.bounding_box().map(|b| b.diagonal()) else {
+pub fn unit_warnings(mesh: &TriMesh, units: Units) -> Vec<String> {
+    let Some(diagonal) = mesh
+        .bounding_box()
+        .map(|b| b.diagonal() * units.millimetres())
+    else {
         return Vec::new();
     };
     if (80.0..=2500.0).contains(&diagonal) {
@@ -160,6 +170,11 @@ fn unit_warnings(mesh_mm: &TriMesh, units: Units) -> Vec<String> {
         units.name(),
         fits.map_or(String::new(), |u| format!("; --units {} would", u.name()))
     )]
+}
+
+/// Whether the scan (in mm) is too small to hold a face: bounding-box diagonal below 40 mm.
+fn cloud_too_small(mesh_mm: &TriMesh) -> bool {
+    mesh_mm.bounding_box().is_none_or(|b| b.diagonal() < 40.0)
 }
 
 /// A point of the midline profile: frame coordinates.

@@ -1,0 +1,181 @@
+//! Automatic landmarks on the real face scans of `../shared/data/faces/`, against the manual
+//! references in `tests/data/landmarks/` (see its README for how they were made).
+
+use std::path::PathBuf;
+
+use trimetric::face::{detect_landmarks, DetectOptions, FaceAnalysis, LandmarkSet, Units};
+use trimetric::{io, TriMesh, Vec3};
+
+use crate::common::shared_data;
+
+fn reference(stem: &str) -> LandmarkSet {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/landmarks")
+        .join(format!("{stem}.json"));
+    LandmarkSet::load(&path).unwrap()
+}
+
+fn face(file: &str) -> Option<TriMesh> {
+    Some(io::read(shared_data()?.join("faces").join(file)).unwrap())
+}
+
+fn detect(mesh: &TriMesh, units: Units) -> FaceAnalysis {
+    detect_landmarks(mesh, &DetectOptions { units }).unwrap()
+}
+
+/// Per-landmark errors in mm against the reference, for the landmarks both have.
+fn errors(found: &LandmarkSet, reference: &LandmarkSet) -> Vec<(String, f64)> {
+    let mm = reference.units.millimetres();
+    reference
+        .landmarks
+        .iter()
+        .filter_map(|(name, r)| {
+            let f = found.position(name)?;
+            Some((name.clone(), f.distance(r.position) * mm))
+        })
+        .collect()
+}
+
+/// Measured on the four real faces (mean error per face 2.6–3.2 mm, worst landmark 9.8 mm,
+/// the right exocanthion of stfaces_neutral); the bounds catch a regression, not the issue's
+/// goal of 2 mm (not reached yet).
+#[test]
+fn landmarks_of_the_real_faces_are_near_the_manual_references() {
+    for (stem, file) in [
+        ("facefuns_f26", "facefuns_f26.ply"),
+        ("facefuns_m46", "facefuns_m46.ply"),
+        ("stfaces_neutral", "stfaces_neutral.ply"),
+        ("stfaces_smile", "stfaces_smile.ply"),
+    ] {
+        let Some(mesh) = face(file) else { return };
+        let found = detect(&mesh, Units::Mm);
+        assert!(
+            found.landmarks.missing.is_empty(),
+            "{stem}: {:?}",
+            found.landmarks.missing
+        );
+        assert!(found.warnings.is_empty(), "{stem}: {:?}", found.warnings);
+        let errors = errors(&found.landmarks, &reference(stem));
+        assert_eq!(errors.len(), 18, "{stem}");
+        let mean = errors.iter().map(|e| e.1).sum::<f64>() / errors.len() as f64;
+        let worst = errors.iter().max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
+        eprintln!(
+            "{stem}: mean {mean:.2} mm, worst {} {:.1} mm",
+            worst.0, worst.1
+        );
+        assert!(mean < 3.6, "{stem}: mean error {mean:.2} mm");
+        assert!(
+            worst.1 < 11.0,
+            "{stem}: {} off by {:.1} mm",
+            worst.0,
+            worst.1
+        );
+        for midline in ["prn", "sn", "ls", "li", "pg"] {
+            let e = errors.iter().find(|e| e.0 == midline).unwrap().1;
+            assert!(e < 5.0, "{stem}: {midline} off by {e:.1} mm");
+        }
+    }
+}
+
+/// A random-looking rotation about a skew axis by `angle`, as a function on points.
+fn rigid_motion(angle: f64, shift: Vec3) -> impl Fn(Vec3) -> Vec3 {
+    let axis = Vec3::new(0.3, -0.8, 0.52).normalized().unwrap();
+    move |p: Vec3| {
+        let (s, c) = angle.sin_cos();
+        let rotated = p * c + axis.cross(p) * s + axis * (axis.dot(p) * (1.0 - c));
+        rotated + shift
+    }
+}
+
+#[test]
+fn landmarks_move_with_the_scan_under_a_rigid_motion() {
+    let Some(mesh) = face("stfaces_neutral.ply") else {
+        return;
+    };
+    let motion = rigid_motion(1.1, Vec3::new(250.0, -40.0, 900.0));
+    let moved = TriMesh::new(
+        mesh.positions().iter().map(|&p| motion(p)).collect(),
+        mesh.faces().to_vec(),
+    )
+    .unwrap();
+    let before = detect(&mesh, Units::Mm);
+    let after = detect(&moved, Units::Mm);
+    let mut worst: (String, f64) = (String::new(), 0.0);
+    for (name, l) in &before.landmarks.landmarks {
+        let moved_landmark = after.landmarks.position(name).expect(name);
+        let d = motion(l.position).distance(moved_landmark);
+        if d > worst.1 {
+            worst = (name.clone(), d);
+        }
+    }
+    eprintln!(
+        "largest landmark change under a rigid motion: {} {:.3} mm",
+        worst.0, worst.1
+    );
+    assert!(worst.1 < 0.5, "{} moved by {:.3} mm", worst.0, worst.1);
+    let normal = motion(before.frame.left) - motion(Vec3::ZERO);
+    assert!(normal.dot(after.frame.left) > 0.9999);
+}
+
+/// The two stfaces scans share their vertex numbering, so the skin point each detection lands
+/// on can be compared on one mesh: landmarks the expression does not move must agree.
+#[test]
+fn stable_landmarks_agree_between_the_neutral_and_smiling_scan() {
+    let (Some(neutral), Some(smile)) = (face("stfaces_neutral.ply"), face("stfaces_smile.ply"))
+    else {
+        return;
+    };
+    let a = detect(&neutral, Units::Mm);
+    let b = detect(&smile, Units::Mm);
+    for (name, bound) in [
+        ("prn", 2.5),
+        ("n", 3.0),
+        ("sn", 2.5),
+        ("en_r", 3.0),
+        ("en_l", 3.0),
+    ] {
+        let va = a.landmarks.get(name).unwrap().vertex;
+        let vb = b.landmarks.get(name).unwrap().vertex;
+        let d = neutral.position(va).distance(neutral.position(vb));
+        eprintln!("{name}: neutral and smile detections {d:.2} mm apart on the skin");
+        assert!(d < bound, "{name}: {d:.2} mm");
+    }
+}
+
+/// Every face of the shared set either gets landmarks or a clear error; the statues at life
+/// size get their nose tip right.
+#[test]
+fn every_shared_face_gets_landmarks_or_a_clear_error() {
+    for (stem, file, units) in [
+        (
+            "pymeshlab_face000_rangemap",
+            "pymeshlab_face000_rangemap.ply",
+            Units::Mm,
+        ),
+        ("nefertiti-lowres", "nefertiti-lowres.obj", Units::Mm),
+        ("laurana50k", "laurana50k.ply", Units::Mm),
+    ] {
+        let Some(mesh) = face(file) else { return };
+        let found = detect(&mesh, units);
+        let errors = errors(&found.landmarks, &reference(stem));
+        let prn = errors.iter().find(|e| e.0 == "prn").unwrap().1;
+        assert!(prn < 3.0, "{stem}: prn off by {prn:.1} mm");
+    }
+    let Some(mesh) = face("demosthenes-low-res.obj") else {
+        return;
+    };
+    let message = detect_landmarks(&mesh, &DetectOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(message.contains("too small for a face"), "{message}");
+    let warnings = unit_warnings_of(&mesh, Units::Mm);
+    assert!(
+        warnings.iter().any(|w| w.contains("does not fit a face")),
+        "{warnings:?}"
+    );
+}
+
+/// The warnings of a detection, or of the failed detection's own size check.
+fn unit_warnings_of(mesh: &TriMesh, units: Units) -> Vec<String> {
+    trimetric::face::detect::unit_warnings(mesh, units)
+}
