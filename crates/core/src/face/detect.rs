@@ -469,7 +469,7 @@ fn chord_offset(a: Vec3, b: Vec3) -> Option<impl Fn(&Vec3) -> f64> {
     let (dy, dz) = (b.y - a.y, b.z - a.z);
     let length = dy.hypot(dz);
     (length >= 1.0)
-        .then(|| move |p: &Vec3| ((p.z - a.z) * dy - (p.y - a.y) * dz) / length * dy.signum())
+        .then_some(move |p: &Vec3| ((p.z - a.z) * dy - (p.y - a.y) * dz) / length * dy.signum())
 }
 
 /// The front-most intersection of the surface with the plane x = 0 in each 0.5 mm bin of y.
