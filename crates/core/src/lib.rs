@@ -19,7 +19,6 @@
 //! - [`regions`]: the surface cut into connected convex, concave, saddle and flat regions.
 //! - [`face`]: face frame and mid-sagittal plane (mirror ICP), automatic Farkas landmarks,
 //!   measurements between them, the Symmetry Index and asymmetry map.
-//! - [`regions`]: convex / concave / saddle / flat regions from a curvature field.
 //! - [`kriging`]: DACE kriging models (fit, predict with MSE and gradients, JSON) and
 //!   compact kriged models of surface regions.
 //!
