@@ -495,14 +495,3 @@ fn midline_profile(mesh: &TriMesh, local: &[Vec3]) -> Vec<Option<ProfilePoint>> 
     }
     profile
 }
-
-/// The plane's reflection of a landmark set's name: `_r` ↔ `_l`.
-pub fn mirrored_name(name: &str) -> String {
-    if let Some(base) = name.strip_suffix("_r") {
-        format!("{base}_l")
-    } else if let Some(base) = name.strip_suffix("_l") {
-        format!("{base}_r")
-    } else {
-        name.to_string()
-    }
-}
