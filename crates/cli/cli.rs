@@ -117,15 +117,8 @@ pub struct SymmetryArgs {
 pub struct RegionsArgs {
     /// Mesh file.
     pub mesh: PathBuf,
-    /// Curvature estimator (see `trimetric curvature --help`).
-    #[arg(long, value_enum, default_value_t = CurvatureMethod::SectionsFit)]
-    pub method: CurvatureMethod,
-    /// Curvature neighbourhood: ring cluster of this order (default: the method's).
-    #[arg(long, conflicts_with = "radius")]
-    pub rings: Option<u8>,
-    /// Curvature neighbourhood: ball of this radius, in the mesh's units.
-    #[arg(long)]
-    pub radius: Option<f64>,
+    #[command(flatten)]
+    pub estimator: CurvatureEstimatorArgs,
     /// Curvatures below this magnitude count as flat (default: 0.5 / bounding-box diagonal).
     #[arg(long)]
     pub flat: Option<f64>,
@@ -185,11 +178,10 @@ impl UnitsArg {
     }
 }
 
+/// The curvature estimator and its neighbourhood (`curvature`, `regions`).
 #[derive(Debug, Args)]
-pub struct CurvatureArgs {
-    /// Mesh file.
-    pub mesh: PathBuf,
-    /// Estimator.
+pub struct CurvatureEstimatorArgs {
+    /// Curvature estimator.
     #[arg(long, value_enum, default_value_t = CurvatureMethod::SectionsFit)]
     pub method: CurvatureMethod,
     /// Neighbourhood: ring cluster of this order (sections default 3, quadric and jet 2;
@@ -199,6 +191,14 @@ pub struct CurvatureArgs {
     /// Neighbourhood: ball of this radius, in the mesh's units.
     #[arg(long)]
     pub radius: Option<f64>,
+}
+
+#[derive(Debug, Args)]
+pub struct CurvatureArgs {
+    /// Mesh file.
+    pub mesh: PathBuf,
+    #[command(flatten)]
+    pub estimator: CurvatureEstimatorArgs,
     /// Polynomial degree of the fits (sections 2..5, default 2; sections-fit default 4; jet
     /// 2..4, default 2).
     #[arg(long)]

@@ -13,7 +13,7 @@ use trimetric::curvature::{
 use trimetric::io;
 use trimetric::TriMesh;
 
-use crate::cli::{CurvatureArgs, CurvatureMethod};
+use crate::cli::{CurvatureArgs, CurvatureEstimatorArgs, CurvatureMethod};
 use crate::output;
 use crate::progress::Steps;
 
@@ -55,24 +55,17 @@ pub fn run(args: CurvatureArgs, mut steps: Steps) -> Result<()> {
 
 /// The method with its options from the command line.
 fn method(args: &CurvatureArgs) -> Result<Method> {
-    method_from(
-        args.method,
-        args.rings,
-        args.radius,
-        args.degree,
-        args.angles,
-    )
+    method_from(&args.estimator, args.degree, args.angles)
 }
 
 /// The method with its options from the command-line values (also used by `regions`).
 pub(super) fn method_from(
-    kind: CurvatureMethod,
-    rings: Option<u8>,
-    radius: Option<f64>,
+    estimator: &CurvatureEstimatorArgs,
     degree: Option<u8>,
     angles: Option<u16>,
 ) -> Result<Method> {
-    let neighbourhood = match (rings, radius) {
+    let kind = estimator.method;
+    let neighbourhood = match (estimator.rings, estimator.radius) {
         (Some(k), _) => Some(Neighbourhood::Rings(k)),
         (_, Some(r)) => Some(Neighbourhood::Radius(r)),
         _ => None,

@@ -30,7 +30,7 @@ pub fn run(args: RegionsArgs, mut steps: Steps) -> Result<()> {
     if let Some(a) = args.min_area.filter(|a| !(*a >= 0.0 && a.is_finite())) {
         bail!("--min-area must be a non-negative number, got {a}");
     }
-    let method = super::curvature::method_from(args.method, args.rings, args.radius, None, None)?;
+    let method = super::curvature::method_from(&args.estimator, None, None)?;
     let (mesh, _, _) = super::read(&args.mesh, &mut steps)?;
     let (field, curvature_seconds) = steps.run("estimating curvature", || {
         curvature::estimate(&mesh, &method)
