@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::kernel::SiteColumns;
 use super::Regression;
 use crate::{Error, Result};
 
@@ -39,6 +40,8 @@ pub(crate) struct Design {
     pub responses: Vec<f64>,
     /// Normalised sites, row-major `m × dims`.
     pub x: Vec<f64>,
+    /// The same, coordinate by coordinate (`dims × m`), for the batched kernels.
+    columns: Vec<f64>,
     /// Normalised responses.
     pub y: Vec<f64>,
     /// Regressors `F` at the sites, row-major `m × p`.
@@ -107,6 +110,7 @@ impl Design {
             dims,
             sites: sites.to_vec(),
             responses: responses.to_vec(),
+            columns: transpose(&x, dims),
             x,
             y,
             f,
@@ -130,6 +134,11 @@ impl Design {
         &self.x[i * self.dims..(i + 1) * self.dims]
     }
 
+    /// All sites, coordinate by coordinate.
+    pub fn columns(&self) -> SiteColumns<'_> {
+        SiteColumns::new(&self.columns, self.len())
+    }
+
     /// The sites `indices` only, with this design's scaling (for searching θ on a subset).
     pub fn subset(&self, indices: &[usize]) -> Design {
         let p = self.basis_len();
@@ -139,11 +148,13 @@ impl Design {
                 .flat_map(|&i| v[i * k..(i + 1) * k].iter().copied())
                 .collect()
         };
+        let x = pick(&self.x, self.dims);
         Design {
             dims: self.dims,
             sites: pick(&self.sites, self.dims),
             responses: indices.iter().map(|&i| self.responses[i]).collect(),
-            x: pick(&self.x, self.dims),
+            columns: transpose(&x, self.dims),
+            x,
             y: indices.iter().map(|&i| self.y[i]).collect(),
             f: pick(&self.f, p),
             regression: self.regression,
@@ -193,6 +204,13 @@ impl Design {
         }
         chosen
     }
+}
+
+/// A row-major `m × dims` table as `dims × m`.
+fn transpose(x: &[f64], dims: usize) -> Vec<f64> {
+    (0..dims)
+        .flat_map(|k| x.chunks_exact(dims).map(move |row| row[k]))
+        .collect()
 }
 
 /// Mean and sample standard deviation (1 when the values are constant, as in DACE).

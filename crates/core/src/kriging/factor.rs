@@ -11,6 +11,7 @@ use faer::{Mat, MatMut, MatRef, Par, Side};
 use rayon::prelude::*;
 
 use super::design::Design;
+use super::kernel;
 use super::Correlation;
 
 /// Why a fit at a given θ has no solution.
@@ -82,15 +83,9 @@ pub(crate) fn correlation_matrix(
     let m = design.len();
     let mut r = vec![0.0; m * m];
     let column = |(j, col): (usize, &mut [f64])| {
-        let xj = design.site(j);
-        let mut d = vec![0.0; design.dims];
         col[j] = 1.0 + nugget;
-        for (i, out) in col.iter_mut().enumerate().skip(j + 1) {
-            for (k, dk) in d.iter_mut().enumerate() {
-                *dk = design.site(i)[k] - xj[k];
-            }
-            *out = correlation.value(theta, &d);
-        }
+        let below = design.columns().skip(j + 1);
+        kernel::correlations(correlation, theta, design.site(j), below, &mut col[j + 1..]);
     };
     if m >= PARALLEL_SITES {
         r.par_chunks_mut(m).enumerate().for_each(column);
@@ -251,24 +246,32 @@ pub(crate) fn log_psi_gradient(
     llt::inverse::inverse(rinv.as_mut(), factors.c(), par, MemStack::new(&mut buffer));
     let gamma = &factors.gamma;
     let s2 = factors.sigma2;
-    let weight = |i: usize, j: usize| rinv[(i, j)] - gamma[i] * gamma[j] / s2;
-    let nugget = (0..m).map(|i| weight(i, i)).sum::<f64>() / m as f64;
+    let nugget = (0..m)
+        .map(|i| rinv[(i, i)] - gamma[i] * gamma[i] / s2)
+        .sum::<f64>()
+        / m as f64;
     let k = theta.len();
+    // Column j of R below the diagonal, weighted by W = R⁻¹ − γγᵀ/σ².
     let column = |j: usize| {
         let mut acc = vec![0.0; k];
-        let mut d = vec![0.0; design.dims];
-        let mut grad = vec![0.0; k];
-        let xj = design.site(j);
-        for i in j + 1..m {
-            for (t, dt) in d.iter_mut().enumerate() {
-                *dt = design.site(i)[t] - xj[t];
-            }
-            correlation.value_and_gradients(theta, &d, &mut [], &mut grad);
-            let w = weight(i, j);
-            for (a, g) in acc.iter_mut().zip(&grad) {
-                *a += w * g;
-            }
-        }
+        let below = design.columns().skip(j + 1);
+        let mut values = vec![0.0; m - j - 1];
+        kernel::correlations(correlation, theta, design.site(j), below, &mut values);
+        let g = gamma[j] / s2;
+        let weights: Vec<f64> = rinv.col_as_slice(j)[j + 1..]
+            .iter()
+            .zip(&gamma[j + 1..])
+            .map(|(r, gi)| r - gi * g)
+            .collect();
+        kernel::accumulate_theta_gradient(
+            correlation,
+            theta,
+            design.site(j),
+            below,
+            &values,
+            &weights,
+            &mut acc,
+        );
         acc
     };
     let add = |a: Vec<f64>, b: Vec<f64>| a.iter().zip(&b).map(|(x, y)| x + y).collect();

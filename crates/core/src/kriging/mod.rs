@@ -32,6 +32,7 @@
 mod correlation;
 mod design;
 mod factor;
+mod kernel;
 mod model;
 mod regression;
 mod search;
@@ -54,6 +55,7 @@ pub use table::Table;
 
 use crate::{Error, Result};
 use design::Design;
+use factor::Factors;
 use search::{Layout, Objective, Optimum};
 
 /// How θ is chosen.
@@ -209,7 +211,7 @@ pub fn fit(sites: &[f64], dims: usize, responses: &[f64], options: &FitOptions) 
                         .into(),
                 )),
             };
-            let model = Kriging::from_design(design, correlation, theta, nugget)?;
+            let model = Kriging::from_design(design, correlation, theta, nugget, None)?;
             return Ok(Fitted {
                 model,
                 report: report("fixed", 1, 0, 0, Vec::new(), started),
@@ -218,7 +220,7 @@ pub fn fit(sites: &[f64], dims: usize, responses: &[f64], options: &FitOptions) 
         Theta::Search(b) => b,
     };
     let (layout, lo, up) = search_box(&design, correlation, bounds, options.nugget)?;
-    let (best, report) = match options.search {
+    let (best, report, factors) = match options.search {
         Search::Boxmin => {
             let obj = Objective::new(&design, layout.clone(), factor::parallelism(m));
             let t0 = bounds
@@ -233,9 +235,11 @@ pub fn fit(sites: &[f64], dims: usize, responses: &[f64], options: &FitOptions) 
                 )));
             }
             let best = search::boxmin(&obj, &t0, &lo, &up);
+            let factors = obj.take_factors(&best.t);
             (
                 best,
                 report("boxmin", obj.count(), 0, 0, Vec::new(), started),
+                factors,
             )
         }
         Search::Multistart(ms) => multistart(&design, &layout, &lo, &up, &ms, started),
@@ -243,21 +247,23 @@ pub fn fit(sites: &[f64], dims: usize, responses: &[f64], options: &FitOptions) 
     if !best.log_psi.is_finite() {
         let (theta, nugget) = layout.split(&best.t);
         // Reports the singular R (with its condition number) at the last θ tried.
-        Kriging::from_design(design, correlation, &theta, nugget)?;
+        Kriging::from_design(design, correlation, &theta, nugget, None)?;
         return Err(Error::InvalidInput(
             "kriging: no θ in the bounds gives a usable fit".into(),
         ));
     }
     let (theta, nugget) = layout.split(&best.t);
-    let model = Kriging::from_design(design, correlation, &theta, nugget)?;
+    let model = Kriging::from_design(design, correlation, &theta, nugget, factors)?;
     let mut report = report;
     report.seconds = started.elapsed().as_secs_f64();
     Ok(Fitted { model, report })
 }
 
 /// The multistart search. Above `options.subset` sites it runs on a well-spread subset
-/// first, then refines the best optima on nested subsets four times larger each (the
-/// maximum-likelihood θ moves with the number of sites), ending on all sites.
+/// first, then refines the best optima on nested subsets twice as large each (see
+/// [`next_level`]), ending on all sites. The maximum-likelihood θ drifts with the number of sites, roughly linearly in
+/// ln θ against ln m, so each level starts from the drift extrapolated from the two levels
+/// before when that start is better than the previous optimum.
 fn multistart(
     design: &Design,
     layout: &Layout,
@@ -265,47 +271,70 @@ fn multistart(
     up: &[f64],
     options: &MultistartOptions,
     started: Instant,
-) -> (Optimum, FitReport) {
+) -> (Optimum, FitReport, Option<Factors>) {
     let m = design.len();
     let full = Objective::new(design, layout.clone(), factor::parallelism(m));
     let (optima, subset_evaluations, subset_size) = if m > options.subset {
         let order = design.farthest_points(m);
         let level = |k: usize| design.subset(&order[..k]);
-        let first_design = level(options.subset);
-        let obj = Objective::new(
-            &first_design,
-            layout.clone(),
-            factor::parallelism(options.subset),
-        );
-        let mut current = search::multistart(&obj, lo, up, options);
-        let mut lower_evaluations = obj.count();
+        let mut evaluations = 0;
         let mut k = options.subset;
+        let mut current = {
+            let d = level(k);
+            let obj = Objective::new(&d, layout.clone(), factor::parallelism(k));
+            let optima = search::multistart(&obj, lo, up, options);
+            evaluations += obj.count();
+            optima
+        };
+        // (sites, best optimum) of the levels so far, for the drift.
+        let mut trail = Vec::new();
+        if let Some(best) = current.first() {
+            let half = k / 2;
+            let d = level(half);
+            let obj = Objective::new(&d, layout.clone(), factor::parallelism(half));
+            let below = search::refine(&obj, &current[..1], lo, up, options.refine_iterations);
+            evaluations += obj.count();
+            if let Some(b) = below.into_iter().next() {
+                trail.push((half, b.t));
+            }
+            trail.push((k, best.t.clone()));
+        }
         while k < m && !current.is_empty() {
-            k = (4 * k).min(m);
-            let starts: Vec<Optimum> = current
+            k = next_level(k, m);
+            let subset;
+            let sub_objective;
+            let obj = if k == m {
+                &full
+            } else {
+                subset = level(k);
+                sub_objective = Objective::new(&subset, layout.clone(), factor::parallelism(k));
+                &sub_objective
+            };
+            let mut starts: Vec<Optimum> = current
                 .iter()
                 .take(options.refine.max(1))
                 .cloned()
                 .collect();
-            if k == m {
-                current = search::refine(&full, &starts, lo, up, options.refine_iterations);
-            } else {
-                let d = level(k);
-                let obj = Objective::new(&d, layout.clone(), factor::parallelism(k));
-                current = search::refine(&obj, &starts, lo, up, options.refine_iterations);
-                lower_evaluations += obj.count();
+            if let Some(t) = extrapolate_drift(&trail, k, lo, up) {
+                if obj.value(&starts[0].t) > obj.value(&t) {
+                    starts[0].t = t;
+                }
+            }
+            current = search::refine(obj, &starts, lo, up, options.refine_iterations);
+            if k < m {
+                evaluations += obj.count();
+            }
+            if let Some(best) = current.first() {
+                trail.push((k, best.t.clone()));
             }
         }
-        (
-            local(&current, m, layout),
-            lower_evaluations,
-            options.subset,
-        )
+        (local(&current, m, layout), evaluations, options.subset)
     } else {
         let optima = search::multistart(&full, lo, up, options);
         (local(&optima, m, layout), 0, 0)
     };
     let best = optima.0;
+    let factors = full.take_factors(&best.t);
     let r = report(
         "multistart",
         full.count(),
@@ -314,7 +343,39 @@ fn multistart(
         optima.1,
         started,
     );
-    (best, r)
+    (best, r, factors)
+}
+
+/// The sites of the multistart's level after one with `k` of `m` sites: twice as many, or
+/// all once that would pass half of them (a last level of more than half the sites costs
+/// more than the iterations it saves on all of them).
+fn next_level(k: usize, m: usize) -> usize {
+    if 4 * k > m {
+        m
+    } else {
+        2 * k
+    }
+}
+
+/// The optimum at `sites` sites predicted from the last two levels of `trail` by a drift
+/// linear in ln t against ln m, kept inside the box.
+fn extrapolate_drift(
+    trail: &[(usize, Vec<f64>)],
+    sites: usize,
+    lo: &[f64],
+    up: &[f64],
+) -> Option<Vec<f64>> {
+    let [.., (m0, t0), (m1, t1)] = trail else {
+        return None;
+    };
+    let step = (sites as f64 / *m1 as f64).ln() / (*m1 as f64 / *m0 as f64).ln();
+    let t = (0..t1.len())
+        .map(|j| {
+            let u = t1[j].ln() + (t1[j].ln() - t0[j].ln()) * step;
+            u.exp().clamp(lo[j], up[j])
+        })
+        .collect();
+    Some(t)
 }
 
 /// The best optimum (+∞ when there is none) and the reportable list.

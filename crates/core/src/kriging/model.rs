@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use super::design::{Design, Scaling};
 use super::factor::{self, Factors, Failure};
+use super::kernel;
 use super::{Correlation, Regression};
 use crate::{Error, ParseError, Result};
 
@@ -133,15 +134,17 @@ impl Kriging {
     ) -> Result<Kriging> {
         let design = Design::new(sites, dims, responses, regression)?;
         let nugget = nugget.unwrap_or_else(|| dace_nugget(design.len()));
-        Kriging::from_design(design, correlation, theta, nugget)
+        Kriging::from_design(design, correlation, theta, nugget, None)
     }
 
-    /// The fit at θ for normalised data.
+    /// The fit at θ for normalised data; `known` are the factors at exactly this θ and
+    /// nugget when a search has them already.
     pub(crate) fn from_design(
         design: Design,
         correlation: Correlation,
         theta: &[f64],
         nugget: f64,
+        known: Option<Factors>,
     ) -> Result<Kriging> {
         let full = check_theta(correlation, theta, design.dims)?;
         if !(nugget.is_finite() && nugget >= 0.0) {
@@ -156,9 +159,14 @@ impl Kriging {
                 )));
             }
         }
-        let par = factor::parallelism(design.len());
-        let factors = factor::factorise(&design, correlation, &full, nugget, par)
-            .map_err(|f| failure_error(&design, correlation, &full, nugget, f))?;
+        let factors = match known {
+            Some(f) => f,
+            None => {
+                let par = factor::parallelism(design.len());
+                factor::factorise(&design, correlation, &full, nugget, par)
+                    .map_err(|f| failure_error(&design, correlation, &full, nugget, f))?
+            }
+        };
         let m = design.len();
         let sites = design.sites.chunks_exact(design.dims).map(<[f64]>::to_vec);
         let file = ModelFile {
@@ -364,7 +372,8 @@ impl Kriging {
         }
         let sites: Vec<f64> = file.design_sites.concat();
         let design = Design::new(&sites, dims, &file.responses, file.regression)?;
-        let mut model = Kriging::from_design(design, file.correlation, &file.theta, file.nugget)?;
+        let mut model =
+            Kriging::from_design(design, file.correlation, &file.theta, file.nugget, None)?;
         if !file.inputs.is_empty() {
             model.set_names(file.inputs.clone(), file.output.clone())?;
         }
@@ -412,13 +421,13 @@ impl Kriging {
 
     /// r(x): the correlations of a normalised point with the sites.
     fn correlations(&self, x: &[f64], r: &mut [f64]) {
-        let mut d = vec![0.0; x.len()];
-        for (i, ri) in r.iter_mut().enumerate() {
-            for (k, dk) in d.iter_mut().enumerate() {
-                *dk = x[k] - self.design.site(i)[k];
-            }
-            *ri = self.file.correlation.value(&self.theta, &d);
-        }
+        kernel::correlations(
+            self.file.correlation,
+            &self.theta,
+            x,
+            self.design.columns(),
+            r,
+        );
     }
 
     /// f(x)ᵀβ + r(x)ᵀγ (normalised units).

@@ -88,9 +88,7 @@ impl<'a> Objective<'a> {
             return f64::INFINITY;
         };
         let value = f.log_psi();
-        if let Ok(mut last) = self.last.lock() {
-            *last = Some((t.to_vec(), full, f));
-        }
+        self.remember(t, full, f);
         value
     }
 
@@ -104,7 +102,26 @@ impl<'a> Objective<'a> {
             g.push(g_nugget);
         }
         let g = g.iter().zip(t).map(|(gi, ti)| gi * ti).collect();
-        Some((f.log_psi(), g))
+        let value = f.log_psi();
+        self.remember(t, full, f);
+        Some((value, g))
+    }
+
+    fn remember(&self, t: &[f64], full: Vec<f64>, f: Factors) {
+        if let Ok(mut last) = self.last.lock() {
+            *last = Some((t.to_vec(), full, f));
+        }
+    }
+
+    /// The factors at exactly `t` if they are the last ones computed (a search usually ends
+    /// where it last evaluated), so that the final model need not factorise again.
+    pub fn take_factors(&self, t: &[f64]) -> Option<Factors> {
+        let mut last = self.last.lock().ok()?;
+        if last.as_ref().is_some_and(|(lt, _, _)| lt == t) {
+            last.take().map(|(_, _, f)| f)
+        } else {
+            None
+        }
     }
 
     /// The number of fits so far.
@@ -425,7 +442,7 @@ const MAX_STEP: f64 = 2.0;
 
 /// Stop when an iteration gains less than this in the log-likelihood −(m/2) ln ψ: near the
 /// maximum the likelihood of an ill-conditioned R is only this smooth.
-const LIKELIHOOD_TOLERANCE: f64 = 1e-2;
+const LIKELIHOOD_TOLERANCE: f64 = 5e-2;
 
 /// Projected BFGS on the box [lo, up] in u = ln t, with Armijo backtracking along the
 /// projected path. Variables at a bound whose gradient pushes outwards are held fixed.
@@ -475,11 +492,15 @@ fn local_search(
             h = identity(q);
             p = (0..q).map(|i| if free[i] { -g[i] } else { 0.0 }).collect();
         }
+        // The quasi-Newton model's predicted gain: too small to be worth a fit.
+        if -0.5 * dot(&p, &g) < tolerance {
+            break;
+        }
         let longest = p.iter().map(|v| v.abs()).fold(0.0, f64::max);
         if longest > MAX_STEP {
             p.iter_mut().for_each(|v| *v *= MAX_STEP / longest);
         }
-        let Some((xn, fn_)) = line_search(obj, &x, f, &g, &p, &clamp, &t_of) else {
+        let Some((xn, fn_)) = line_search(obj, &x, f, &g, &p, tolerance, &clamp, &t_of) else {
             break;
         };
         let Some((fv, gn)) = obj.value_and_log_gradient(&t_of(&xn)) else {
@@ -520,13 +541,17 @@ fn local_search(
     })
 }
 
-/// Armijo backtracking along the projected path x + a·p; returns the accepted point.
+/// Armijo backtracking along the projected path x + a·p; returns the accepted point, or
+/// None once the first-order gain of the step falls below `tolerance` (in ln ψ): there the
+/// noise of ln ψ decides, not the step.
+#[allow(clippy::too_many_arguments)]
 fn line_search(
     obj: &Objective,
     x: &[f64],
     f: f64,
     g: &[f64],
     p: &[f64],
+    tolerance: f64,
     clamp: &dyn Fn(&[f64]) -> Vec<f64>,
     t_of: &dyn Fn(&[f64]) -> Vec<f64>,
 ) -> Option<(Vec<f64>, f64)> {
@@ -535,7 +560,7 @@ fn line_search(
         let trial: Vec<f64> = x.iter().zip(p).map(|(xi, pi)| xi + a * pi).collect();
         let xn = clamp(&trial);
         let step: Vec<f64> = xn.iter().zip(x).map(|(a, b)| a - b).collect();
-        if step.iter().all(|s| *s == 0.0) {
+        if -dot(g, &step) < tolerance {
             return None;
         }
         let fn_ = obj.value(&t_of(&xn));
