@@ -8,7 +8,7 @@ sample std 1) and gives every peer the same normalised data, with a constant tre
 Gaussian correlation. Each peer runs in its own process, single-threaded, with a timeout
 (--timeout, 150 s). Reported: fit time, test RMSE (original units) and the log-likelihood
 reached, evaluated by OUR model at each peer's theta converted to DACE's convention
-(exp(-sum theta_j d_j^2) on normalised inputs; nugget (10+m) eps), so that all are
+(exp(-sum theta_j d_j^2) on normalised inputs; our default nugget 100 eps), so that all are
 comparable: log_likelihood = -(m/2)(ln psi + 1 + ln 2 pi). The issue's "-m log10 psi" is
 also printed. Ratios are peer time / our time.
 

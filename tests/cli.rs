@@ -458,6 +458,32 @@ fn krige_fit_and_predict_round_trip() {
     assert_eq!(&row[..2], &[0.2, 0.4]);
     assert!((row[2] - ((0.6f64).sin() + 0.16)).abs() < 1e-6, "{row:?}");
     assert!(row[3].abs() < 1e-8);
+    // --no-mse: the same predictions, without the mse column.
+    let values = dir.path().join("values.csv");
+    let o = trimetric(&[
+        "krige",
+        "predict",
+        model.to_str().unwrap(),
+        points.to_str().unwrap(),
+        "-o",
+        values.to_str().unwrap(),
+        "--no-mse",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let values = std::fs::read_to_string(&values).unwrap();
+    let full: Vec<&str> = text.lines().collect();
+    for (short, long) in values.lines().zip(&full).skip(1) {
+        let (a, b): (Vec<f64>, Vec<f64>) = (
+            short.split(',').map(|c| c.parse().unwrap()).collect(),
+            long.split(',').map(|c| c.parse().unwrap()).collect(),
+        );
+        assert_eq!(a.len(), 3);
+        assert!(
+            (a[2] - b[2]).abs() < 1e-12 * b[2].abs().max(1.0),
+            "{a:?} {b:?}"
+        );
+    }
+    assert_eq!(values.lines().next(), Some("x1,x2,prediction"));
 }
 
 #[test]

@@ -464,9 +464,9 @@ pub struct KrigeFitArgs {
     /// One θ for all inputs (in the search).
     #[arg(long)]
     pub isotropic: bool,
-    /// Nugget added to R's diagonal: `auto` (estimated by maximum likelihood) or a value;
-    /// default DACE's (10 + m)·eps.
-    #[arg(long, value_name = "auto|V")]
+    /// Nugget added to R's diagonal: `auto` (estimated by maximum likelihood), `dace`
+    /// (DACE's (10 + m)·eps, the default with `--search boxmin`) or a value; default 100·eps.
+    #[arg(long, value_name = "auto|dace|V")]
     pub nugget: Option<String>,
     /// θ search: DACE's boxmin, or multistart quasi-Newton with the likelihood gradient.
     #[arg(long, value_enum, default_value_t = KrigeSearch::Multistart)]
@@ -503,6 +503,9 @@ pub struct KrigePredictArgs {
     /// Add the gradient columns `d_prediction_d<input>`.
     #[arg(long)]
     pub gradient: bool,
+    /// Leave out the `mse` column: predictions cost O(m) per point instead of O(m²).
+    #[arg(long)]
+    pub no_mse: bool,
 }
 
 #[derive(Debug, Args)]

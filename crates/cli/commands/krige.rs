@@ -123,14 +123,16 @@ fn fit_options(args: &KrigeFitArgs) -> Result<FitOptions> {
         }
     };
     let nugget = match args.nugget.as_deref() {
-        None => Nugget::Dace,
+        None if args.search == KrigeSearch::Boxmin => Nugget::Dace,
+        None => Nugget::Minimal,
+        Some("dace") => Nugget::Dace,
         Some("auto") => Nugget::Estimate,
         Some(v) => Nugget::Fixed(
             v.parse::<f64>()
                 .ok()
                 .filter(|x| x.is_finite() && *x >= 0.0)
                 .with_context(|| {
-                    format!("--nugget '{v}': expected auto or a non-negative number")
+                    format!("--nugget '{v}': expected auto, dace or a non-negative number")
                 })?,
         ),
     };
@@ -162,11 +164,26 @@ fn run_predict(args: KrigePredictArgs, mut steps: Steps) -> Result<()> {
     let table = Table::read(&args.points)?;
     let columns = input_columns(&model, &table, &args.points)?;
     let points = table.select(&columns);
-    let (result, _) = steps.run("predicting", || model.predict_many(&points));
+    // (prediction, mse) per point; no mse with --no-mse.
+    let (result, _) = steps.run("predicting", || -> trimetric::Result<Vec<Vec<f64>>> {
+        Ok(if args.no_mse {
+            model
+                .predict_values(&points)?
+                .into_iter()
+                .map(|v| vec![v])
+                .collect()
+        } else {
+            let many = model.predict_many(&points)?;
+            many.into_iter().map(|p| vec![p.value, p.mse]).collect()
+        })
+    });
     let predictions = result?;
     let names: Vec<String> = columns.iter().map(|&i| table.names[i].clone()).collect();
     let mut header = names.clone();
-    header.extend(["prediction".to_string(), "mse".to_string()]);
+    header.push("prediction".to_string());
+    if !args.no_mse {
+        header.push("mse".to_string());
+    }
     if args.gradient {
         header.extend(names.iter().map(|n| format!("d_prediction_d{n}")));
     }
@@ -176,7 +193,7 @@ fn run_predict(args: KrigePredictArgs, mut steps: Steps) -> Result<()> {
         .zip(&predictions)
         .map(|(x, p)| {
             let mut row = x.to_vec();
-            row.extend([p.value, p.mse]);
+            row.extend(p);
             if args.gradient {
                 row.extend(model.predict_with_gradient(x)?.gradient);
             }

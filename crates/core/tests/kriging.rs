@@ -645,3 +645,35 @@ fn bad_input_gives_clear_errors() {
     noisy.nugget = Nugget::Fixed(1e-3);
     assert!(fit(&[0.0, 0.0, 1.0, 2.0], 1, &[1.0, 1.1, 2.0, 0.0], &noisy).is_ok());
 }
+
+#[test]
+fn minimal_nugget_is_the_default_and_interpolates_closer_than_dace() {
+    let (sites, values) = branin_data(200);
+    let (test_sites, test_values) = {
+        let (s, v) = branin_data(700);
+        (s[400..].to_vec(), v[200..].to_vec())
+    };
+    let test_error = |nugget: Nugget| {
+        let options = FitOptions {
+            nugget,
+            ..FitOptions::default()
+        };
+        let model = fit(&sites, 2, &values, &options).unwrap().model;
+        let predicted = model.predict_values(&test_sites).unwrap();
+        let sum: f64 = predicted
+            .iter()
+            .zip(&test_values)
+            .map(|(p, v)| (p - v) * (p - v))
+            .sum();
+        (model.file().nugget, (sum / predicted.len() as f64).sqrt())
+    };
+    assert_eq!(FitOptions::default().nugget, Nugget::Minimal);
+    let (minimal, minimal_error) = test_error(Nugget::Minimal);
+    let (dace, dace_error) = test_error(Nugget::Dace);
+    assert_eq!(minimal, trimetric::kriging::MINIMAL_NUGGET);
+    assert_eq!(dace, trimetric::kriging::dace_nugget(200));
+    assert!(
+        minimal_error < dace_error,
+        "test RMSE with 100 eps {minimal_error:.3e}, with DACE's nugget {dace_error:.3e}"
+    );
+}

@@ -152,7 +152,7 @@ impl Kriging {
                 "kriging: the nugget must be finite and non-negative, not {nugget}"
             )));
         }
-        if nugget <= dace_nugget(design.len()) {
+        if nugget <= dace_nugget(design.len()).max(super::MINIMAL_NUGGET) {
             if let Some((a, b)) = design.duplicate_sites() {
                 return Err(Error::InvalidInput(format!(
                     "kriging: design sites {a} and {b} are identical; R is singular (remove duplicates, or give a nugget for noisy data)"
