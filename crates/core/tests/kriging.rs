@@ -677,3 +677,29 @@ fn minimal_nugget_is_the_default_and_interpolates_closer_than_dace() {
         "test RMSE with 100 eps {minimal_error:.3e}, with DACE's nugget {dace_error:.3e}"
     );
 }
+
+/// The showcase: a region of thousands of vertices of a real scan within 0.1 mm RMS
+/// by a few hundred parameters (the range map's right cheek and nose tip).
+#[test]
+fn scan_regions_are_represented_compactly() {
+    use trimetric::kriging::surface::{fit_region, Region, SurfaceOptions};
+    let Some(data) = crate::common::shared_data() else {
+        return;
+    };
+    let mesh = trimetric::io::read(data.join("faces/pymeshlab_face000_rangemap.ply")).unwrap();
+    let options = SurfaceOptions {
+        rms: Some(0.1),
+        ..SurfaceOptions::default()
+    };
+    for (center, radius, min_vertices) in [
+        (trimetric::Vec3::new(-60.0, -25.0, -800.0), 25.0, 3000),
+        (trimetric::Vec3::new(-20.8, -55.6, -766.3), 20.0, 2500),
+    ] {
+        let region = Region::Ball { center, radius }.vertices(&mesh).unwrap();
+        let fit = fit_region(&mesh, &region, &options).unwrap();
+        let r = &fit.model.report;
+        assert!(r.vertices >= min_vertices, "{r:?}");
+        assert!(r.rms <= 0.1 && r.parameters <= 400, "{r:?}");
+        assert!(r.one_to_one, "{r:?}");
+    }
+}
