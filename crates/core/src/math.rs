@@ -266,3 +266,85 @@ pub fn symmetric_eigen3(mut a: [[f64; 3]; 3]) -> Option<([f64; 3], [Vec3; 3])> {
         [vector(order[0])?, vector(order[1])?, vector(order[2])?],
     ))
 }
+
+/// `x ← eˣ` for every entry. Within 2 ulp of `f64::exp` for x in [−708, 709]; below −708
+/// (where `f64::exp` turns subnormal) the result is 0, above 709 it saturates at e⁷⁰⁹.
+/// NaN stays NaN.
+pub(crate) fn exp_in_place(xs: &mut [f64]) {
+    pulp::Arch::new().dispatch(|| xs.iter_mut().for_each(|x| *x = fast_exp(*x)));
+}
+
+/// eˣ by Cody–Waite reduction x = n ln2 + r, |r| ≤ ln2/2, and the degree-13 Taylor
+/// polynomial of eʳ (truncation below 5e-18 relative), scaled by 2ⁿ through the exponent
+/// bits. Branch-free, so that loops over it vectorise.
+#[inline(always)]
+fn fast_exp(x: f64) -> f64 {
+    // 1.5·2⁵²: adding it rounds to an integer held in the low mantissa bits.
+    const SHIFT: f64 = 6_755_399_441_055_744.0;
+    const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+    const INV_FACTORIAL: [f64; 14] = [
+        1.0,
+        1.0,
+        1.0 / 2.0,
+        1.0 / 6.0,
+        1.0 / 24.0,
+        1.0 / 120.0,
+        1.0 / 720.0,
+        1.0 / 5_040.0,
+        1.0 / 40_320.0,
+        1.0 / 362_880.0,
+        1.0 / 3_628_800.0,
+        1.0 / 39_916_800.0,
+        1.0 / 479_001_600.0,
+        1.0 / 6_227_020_800.0,
+    ];
+    let underflow = x < -708.0;
+    let x = x.clamp(-708.0, 709.0);
+    let shifted = x * std::f64::consts::LOG2_E + SHIFT;
+    let n = shifted - SHIFT;
+    let r = (x - n * LN2_HI) - n * LN2_LO;
+    let p = INV_FACTORIAL.iter().rev().fold(0.0, |acc, c| acc * r + c);
+    let k = shifted.to_bits().wrapping_sub(SHIFT.to_bits());
+    let scale = f64::from_bits(k.wrapping_add(1023) << 52);
+    if underflow {
+        0.0
+    } else {
+        p * scale
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ulps(a: f64, b: f64) -> u64 {
+        (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs()
+    }
+
+    #[test]
+    fn exp_matches_libm_within_two_ulp() {
+        let mut xs: Vec<f64> = (0..200_001)
+            .map(|i| -708.0 + 1417.0 * i as f64 / 200_000.0)
+            .chain([0.0, -0.0, 1e-300, -1e-20, 0.5 * std::f64::consts::LN_2])
+            .collect();
+        let expected: Vec<f64> = xs.iter().map(|x| x.exp()).collect();
+        exp_in_place(&mut xs);
+        let worst = xs
+            .iter()
+            .zip(&expected)
+            .map(|(a, b)| ulps(*a, *b))
+            .max()
+            .unwrap();
+        assert!(worst <= 2, "worst error {worst} ulp");
+    }
+
+    #[test]
+    fn exp_edges() {
+        let mut xs = [-709.0, -1e4, f64::NEG_INFINITY, f64::NAN, 0.0];
+        exp_in_place(&mut xs);
+        assert_eq!(&xs[..3], &[0.0, 0.0, 0.0]);
+        assert!(xs[3].is_nan());
+        assert_eq!(xs[4], 1.0);
+    }
+}

@@ -613,7 +613,10 @@ fn fit_sections(recipe: &Recipe, s: &mut Scratch, correction: Option<[f64; 3]>) 
         let (slope, curve) = (a[1], 2.0 * a[2] / rho);
         s.sections.push(Section {
             theta: plane as f64 * step,
-            k: -curve / (1.0 + slope * slope).powf(1.5),
+            k: -curve / {
+                let q = 1.0 + slope * slope;
+                q * q.sqrt()
+            },
             slope,
             offset: a[0] * rho,
             weight: f64::from(points),

@@ -251,18 +251,21 @@ pub(crate) fn log_psi_gradient(
         .sum::<f64>()
         / m as f64;
     let k = theta.len();
-    // Column j of R below the diagonal, weighted by W = R⁻¹ − γγᵀ/σ².
-    let column = |j: usize| {
-        let mut acc = vec![0.0; k];
+    // Adds column j of R below the diagonal, weighted by W = R⁻¹ − γγᵀ/σ², to the sum;
+    // the buffers for the column's correlations and weights are reused.
+    type Partial = (Vec<f64>, Vec<f64>, Vec<f64>);
+    let column = |(mut acc, mut values, mut weights): Partial, j: usize| -> Partial {
         let below = design.columns().skip(j + 1);
-        let mut values = vec![0.0; m - j - 1];
+        values.resize(m - j - 1, 0.0);
         kernel::correlations(correlation, theta, design.site(j), below, &mut values);
         let g = gamma[j] / s2;
-        let weights: Vec<f64> = rinv.col_as_slice(j)[j + 1..]
-            .iter()
-            .zip(&gamma[j + 1..])
-            .map(|(r, gi)| r - gi * g)
-            .collect();
+        weights.clear();
+        weights.extend(
+            rinv.col_as_slice(j)[j + 1..]
+                .iter()
+                .zip(&gamma[j + 1..])
+                .map(|(r, gi)| r - gi * g),
+        );
         kernel::accumulate_theta_gradient(
             correlation,
             theta,
@@ -272,16 +275,20 @@ pub(crate) fn log_psi_gradient(
             &weights,
             &mut acc,
         );
-        acc
+        (acc, values, weights)
     };
-    let add = |a: Vec<f64>, b: Vec<f64>| a.iter().zip(&b).map(|(x, y)| x + y).collect();
+    let empty = || (vec![0.0; k], Vec::new(), Vec::new());
     let sum = if m >= PARALLEL_SITES {
         (0..m)
             .into_par_iter()
-            .map(column)
-            .reduce(|| vec![0.0; k], add)
+            .fold(empty, column)
+            .map(|(acc, _, _)| acc)
+            .reduce(
+                || vec![0.0; k],
+                |a, b| a.iter().zip(&b).map(|(x, y)| x + y).collect(),
+            )
     } else {
-        (0..m).map(column).fold(vec![0.0; k], add)
+        (0..m).fold(empty(), column).0
     };
     let grad = sum.iter().map(|v| 2.0 * v / m as f64).collect();
     (grad, nugget)
