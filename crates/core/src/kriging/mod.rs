@@ -270,9 +270,10 @@ pub fn fit(sites: &[f64], dims: usize, responses: &[f64], options: &FitOptions) 
 
 /// The multistart search. Above `options.subset` sites it runs on a well-spread subset
 /// first, then refines the best optima on nested subsets twice as large each (see
-/// [`next_level`]), ending on all sites. The maximum-likelihood θ drifts with the number of sites, roughly linearly in
-/// ln θ against ln m, so each level starts from the drift extrapolated from the two levels
-/// before when that start is better than the previous optimum.
+/// [`next_level`]), ending on all sites. The maximum-likelihood θ drifts with the number of
+/// sites, roughly linearly in ln θ against ln m, so each level starts from the drift
+/// extrapolated from the two levels before when that start is better than the previous
+/// optimum.
 fn multistart(
     design: &Design,
     layout: &Layout,
@@ -298,13 +299,16 @@ fn multistart(
         // (sites, best optimum) of the levels so far, for the drift.
         let mut trail = Vec::new();
         if let Some(best) = current.first() {
+            // The same optimum on half the sites gives the first drift.
             let half = k / 2;
-            let d = level(half);
-            let obj = Objective::new(&d, layout.clone(), factor::parallelism(half));
-            let below = search::refine(&obj, &current[..1], lo, up, options.refine_iterations);
-            evaluations += obj.count();
-            if let Some(b) = below.into_iter().next() {
-                trail.push((half, b.t));
+            if half > 2 * (design.basis_len() + 1) {
+                let d = level(half);
+                let obj = Objective::new(&d, layout.clone(), factor::parallelism(half));
+                let below = search::refine(&obj, &current[..1], lo, up, options.refine_iterations);
+                evaluations += obj.count();
+                if let Some(b) = below.into_iter().next() {
+                    trail.push((half, b.t));
+                }
             }
             trail.push((k, best.t.clone()));
         }

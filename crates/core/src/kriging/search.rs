@@ -330,7 +330,7 @@ pub struct MultistartOptions {
     /// Quasi-Newton iterations per start.
     pub max_iterations: usize,
     /// Above this many sites, the starts run on this many well-spread sites (farthest-point
-    /// sampling) and only the best optima are refined, on nested subsets four times larger
+    /// sampling) and only the best optima are refined, on nested subsets twice as large
     /// each, then on all sites.
     pub subset: usize,
     /// Optima refined on all sites when a subset is used.
