@@ -1021,3 +1021,14 @@ fn face_commands_fail_clearly_and_write_nothing() {
         assert!(!p.exists(), "{} written", p.display());
     }
 }
+
+#[test]
+fn missing_file_is_named_once_with_the_os_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("nope.ply");
+    let o = trimetric(&["info", missing.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(err.contains("nope.ply"), "{err}");
+    assert_eq!(err.matches("os error").count(), 1, "{err}");
+}

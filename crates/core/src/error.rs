@@ -87,12 +87,15 @@ impl std::error::Error for ParseError {}
 /// Everything that can go wrong in trimetric.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// Reading or writing a file failed at the operating-system level.
-    #[error("{}: {source}", path.display())]
+    /// Reading or writing a file failed at the operating-system level. The message carries
+    /// the OS error itself (it is not also chained as a source, so that reports built from
+    /// the error chain do not print it twice).
+    #[error("{}: {error}", path.display())]
     Io {
+        /// The file.
         path: PathBuf,
-        #[source]
-        source: std::io::Error,
+        /// What the operating system said.
+        error: std::io::Error,
     },
     /// An input file is malformed.
     #[error(transparent)]
@@ -110,7 +113,7 @@ impl Error {
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Error::Io {
             path: path.into(),
-            source,
+            error: source,
         }
     }
 }
