@@ -87,22 +87,10 @@ impl Correlation {
         Some([scales, power.to_vec()].concat())
     }
 
-    /// The correlation between two points `d` apart; `theta` is expanded (see
-    /// [`Correlation::expand_theta`]).
+    /// The correlation between two points `d` apart, as the product of its factors;
+    /// `theta` is expanded (see [`Correlation::expand_theta`]). Batches of points go through
+    /// the vectorised kernels instead.
     pub(crate) fn value(self, theta: &[f64], d: &[f64]) -> f64 {
-        // The exponential family in one exponential: exp(−Σ θ_j |d_j|^p).
-        let exponent = |f: &dyn Fn(f64) -> f64| -> f64 {
-            (-theta.iter().zip(d).map(|(&t, &dj)| t * f(dj)).sum::<f64>()).exp()
-        };
-        match self {
-            Correlation::Gauss => return exponent(&|x| x * x),
-            Correlation::Exp => return exponent(&f64::abs),
-            Correlation::Expg => {
-                let p = theta[d.len()];
-                return exponent(&|x: f64| if x == 0.0 { 0.0 } else { x.abs().powf(p) });
-            }
-            _ => {}
-        }
         let power = self.power(theta, d.len());
         let mut r = 1.0;
         for (&t, &dj) in theta.iter().zip(d) {

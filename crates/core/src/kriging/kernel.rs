@@ -181,7 +181,8 @@ mod tests {
             for (i, (s, o)) in sites.chunks_exact(2).zip(&out).enumerate() {
                 let d = [x[0] - s[0], x[1] - s[1]];
                 let want = c.value(&theta, &d);
-                assert!((o - want).abs() <= 1e-15 * want.abs().max(1e-300), "{c:?}");
+                let close = (o - want).abs() <= 1e-14 * want.abs().max(1e-300);
+                assert!(close, "{c:?}: batched {o}, factor product {want}");
                 let mut g = vec![0.0; theta.len()];
                 let mut want_g = vec![0.0; theta.len()];
                 accumulate_theta_gradient(c, &theta, &x, columns.skip(i), &[*o], &[1.0], &mut g);
