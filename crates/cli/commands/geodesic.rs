@@ -224,12 +224,7 @@ fn write_field(path: &Path, mesh: &TriMesh, g: &Geodesics, steps: &mut Steps) ->
 
 /// Blue (near) to red (far) colours for viewers; unreachable vertices grey.
 fn colormap(values: &[f64]) -> Vec<[u8; 3]> {
-    let max = values
-        .iter()
-        .copied()
-        .filter(|v| v.is_finite())
-        .fold(0.0, f64::max)
-        .max(f64::MIN_POSITIVE);
+    let max = output::largest_finite_magnitude(values);
     values
         .iter()
         .map(|&v| {

@@ -113,11 +113,7 @@ pub fn run(args: SymmetryArgs, mut steps: Steps) -> Result<()> {
 /// Blue (this side lies behind the mirror image) through white to red (stands out), scaled
 /// to the largest value; grey where not mapped.
 fn colours(values: &[f64]) -> Vec<[u8; 3]> {
-    let max = values
-        .iter()
-        .filter(|v| v.is_finite())
-        .fold(0.0f64, |m, v| m.max(v.abs()))
-        .max(f64::MIN_POSITIVE);
+    let max = output::largest_finite_magnitude(values);
     values
         .iter()
         .map(|&v| {

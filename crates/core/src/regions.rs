@@ -201,15 +201,7 @@ impl Segmentation {
     /// "saddle", "flat"}}`. `vertices` is the mesh's vertex count, so that a region is not
     /// used with another mesh by mistake.
     pub fn to_json(&self) -> serde_json::Value {
-        serde_json::json!({
-            "vertices": self.labels.len(),
-            "flat_threshold": self.flat_threshold,
-            "min_area": self.min_area,
-            "initial_regions": self.initial_regions,
-            "outliers": self.outliers,
-            "regions": self.regions,
-            "counts": self.counts_json(),
-        })
+        self.json_with(serde_json::json!(self.regions))
     }
 
     /// The JSON form without the per-vertex lists (`vertices`, `boundary` and
@@ -236,6 +228,11 @@ impl Segmentation {
                 })
             })
             .collect();
+        self.json_with(serde_json::json!(regions))
+    }
+
+    /// The document around a `regions` list: shared by the full and the summary form.
+    fn json_with(&self, regions: serde_json::Value) -> serde_json::Value {
         serde_json::json!({
             "vertices": self.labels.len(),
             "flat_threshold": self.flat_threshold,
