@@ -19,6 +19,8 @@
 //! - [`regions`]: the surface cut into connected convex, concave, saddle and flat regions.
 //! - [`face`]: face frame and mid-sagittal plane (mirror ICP), automatic Farkas landmarks,
 //!   measurements between them, the Symmetry Index and asymmetry map.
+//! - [`laplacian`], [`cholesky`]: cotangent operators and sparse Cholesky factors for
+//!   repeated solves.
 //! - [`kriging`]: DACE kriging models (fit, predict with MSE and gradients, JSON) and
 //!   compact kriged models of surface regions.
 //!
@@ -34,6 +36,7 @@
 //! assert_eq!(report.euler_characteristic, 2);
 //! ```
 
+pub mod cholesky;
 pub mod curvature;
 pub mod error;
 pub mod face;

@@ -10,7 +10,7 @@
 //! 3. find the function whose gradient best matches `X`, the Poisson problem
 //!    `L φ = −div X`, and shift it so the sources are at distance 0.
 //!
-//! [`HeatSolver::new`] factors both matrices once with faer's sparse Cholesky (one symbolic
+//! [`HeatSolver::new`] factors both matrices once ([`crate::cholesky`]: one symbolic
 //! analysis shared by all of them, since they have the same sparsity pattern), so every query
 //! costs only triangular solves and two sparse operator applications.
 //!
@@ -45,12 +45,10 @@
 //! rings between a source and the far side, `u` can underflow; the distance is then computed
 //! from the components' remaining non-zero heat only. This is not an issue at face-scan sizes.
 
-use faer::prelude::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
 use faer::sparse::{Argsort, Pair, SparseColMat, SymbolicSparseColMat, Triplet};
-use faer::{ColMut, Side};
 use rayon::prelude::*;
 
+use crate::cholesky::{CholeskyAnalysis, CholeskyFactor};
 use crate::error::{Error, Result};
 use crate::geodesic::DistanceField;
 use crate::laplacian::{corner_cotangents, laplacian_triplets, lumped_mass, GradientOperator};
@@ -129,10 +127,10 @@ pub struct HeatSolver {
     on_boundary: Vec<bool>,
     /// The vertex per component where `φ = 0` in the Poisson solve.
     pins: Vec<u32>,
-    neumann: Llt<usize, f64>,
+    neumann: CholeskyFactor,
     /// Present iff the options ask for Dirichlet heat and the mesh has a boundary.
-    dirichlet: Option<Llt<usize, f64>>,
-    poisson: Llt<usize, f64>,
+    dirichlet: Option<CholeskyFactor>,
+    poisson: CholeskyFactor,
     boundary: Boundary,
     time: f64,
 }
@@ -307,10 +305,10 @@ impl HeatSolver {
             *d = 0.0;
         }
         if self.boundary == Boundary::Average {
-            // Sequential on purpose: each solve is parallel already, and two at once were
-            // slower on two busy cores.
-            let mut heat = solve(dirichlet, absorbed);
-            let neumann = solve(&self.neumann, delta);
+            let (mut heat, neumann) = rayon::join(
+                || solve(dirichlet, absorbed),
+                || solve(&self.neumann, delta),
+            );
             heat.par_iter_mut()
                 .zip(&neumann)
                 .for_each(|(d, n)| *d = 0.5 * (*d + n));
@@ -503,9 +501,9 @@ fn or(a: &[bool], b: &[bool]) -> Vec<bool> {
     a.iter().zip(b).map(|(x, y)| *x || *y).collect()
 }
 
-/// Solves `A x = b` in place with a Cholesky factor of `A`.
-fn solve(factor: &Llt<usize, f64>, mut b: Vec<f64>) -> Vec<f64> {
-    factor.solve_in_place(ColMut::from_slice_mut(&mut b));
+/// Solves `A x = b` with a Cholesky factor of `A`.
+fn solve(factor: &CholeskyFactor, mut b: Vec<f64>) -> Vec<f64> {
+    factor.solve_in_place(&mut b, &mut Vec::new());
     b
 }
 
@@ -516,7 +514,7 @@ struct Pattern {
     stiffness: Vec<Triplet<usize, usize, f64>>,
     structure: SymbolicSparseColMat<usize>,
     order: Argsort<usize>,
-    analysis: SymbolicLlt<usize>,
+    analysis: CholeskyAnalysis,
 }
 
 impl Pattern {
@@ -532,8 +530,7 @@ impl Pattern {
             .collect();
         let (structure, order) = SymbolicSparseColMat::try_new_from_indices(n, n, &indices)
             .map_err(|e| factorisation_error("building the sparsity pattern", e))?;
-        let analysis = SymbolicLlt::try_new(structure.as_ref(), Side::Lower)
-            .map_err(|e| factorisation_error("the symbolic Cholesky analysis", e))?;
+        let analysis = CholeskyAnalysis::new(structure.as_ref()).map_err(in_heat_method)?;
         Ok(Pattern {
             stiffness,
             structure,
@@ -553,7 +550,7 @@ impl Pattern {
 
     /// Factors `scale · L + diag(diagonal)` with the rows and columns of `fixed` vertices
     /// replaced by those of the identity.
-    fn factor(&self, scale: f64, diagonal: &[f64], fixed: &[bool]) -> Result<Llt<usize, f64>> {
+    fn factor(&self, scale: f64, diagonal: &[f64], fixed: &[bool]) -> Result<CholeskyFactor> {
         let values: Vec<f64> = self
             .stiffness
             .iter()
@@ -573,13 +570,18 @@ impl Pattern {
             .collect();
         let matrix = SparseColMat::new_from_argsort(self.structure.clone(), &self.order, &values)
             .map_err(|e| factorisation_error("assembling a matrix", e))?;
-        Llt::try_new_with_symbolic(self.analysis.clone(), matrix.as_ref(), Side::Lower)
-            .map_err(|e| factorisation_error("the Cholesky factorisation", e))
+        self.analysis
+            .factor(matrix.as_ref())
+            .map_err(in_heat_method)
     }
 }
 
 fn factorisation_error(step: &str, e: impl std::fmt::Debug) -> Error {
     Error::InvalidInput(format!("heat method: {step} failed: {e:?}"))
+}
+
+fn in_heat_method(e: Error) -> Error {
+    Error::InvalidInput(format!("heat method: {e}"))
 }
 
 #[cfg(test)]
