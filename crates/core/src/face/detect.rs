@@ -98,13 +98,16 @@ pub fn detect_landmarks(mesh: &TriMesh, options: &DetectOptions) -> Result<FaceA
     if !options.find_scale {
         return detect_at_scale(mesh, options.units, 1.0);
     }
-    let (scale, fit) = super::scale::life_size_factor(mesh, options.units)?;
-    let mut analysis = detect_at_scale(mesh, options.units, scale)?;
+    let super::scale::LifeSize {
+        factor,
+        fit,
+        mut analysis,
+    } = super::scale::life_size_factor(mesh, options.units)?;
     analysis.warnings.push(format!(
         "found as a face {:.4} times life size (in {}); its landmark distances differ from \
          adult means by {:.0}% (spread; about 10% for a real face, more when landmarks are \
          wrong); landmarks and measurements stay in the scan's units",
-        1.0 / scale,
+        1.0 / factor,
         options.units.name(),
         100.0 * fit.spread
     ));

@@ -61,13 +61,26 @@ impl Fit {
     }
 }
 
+/// The result of [`life_size_factor`].
+#[derive(Clone, Debug)]
+pub struct LifeSize {
+    /// The factor by which the scan (in millimetres per its units) must be multiplied to be a
+    /// life-size face.
+    pub factor: f64,
+    /// How well the landmarks found at that factor fit the adult norms.
+    pub fit: Fit,
+    /// The detection at that factor.
+    pub analysis: FaceAnalysis,
+}
+
 /// The factor by which the scan (in millimetres per `units`) must be multiplied to be a
-/// life-size face, and how well the landmarks found at that factor fit the adult norms.
+/// life-size face, how well the landmarks found at that factor fit the adult norms, and the
+/// detection there.
 ///
 /// # Errors
 /// [`Error::InvalidInput`] when the mesh has no faces, or no candidate factor gives landmarks
 /// consistent with a face.
-pub fn life_size_factor(mesh: &TriMesh, units: Units) -> Result<(f64, Fit)> {
+pub fn life_size_factor(mesh: &TriMesh, units: Units) -> Result<LifeSize> {
     let diagonal = mesh
         .bounding_box()
         .map(|b| b.diagonal() * units.millimetres())
@@ -75,16 +88,13 @@ pub fn life_size_factor(mesh: &TriMesh, units: Units) -> Result<(f64, Fit)> {
         .ok_or_else(|| Error::InvalidInput("face: the mesh has no extent".into()))?;
     let (lo, hi) = (DIAGONALS.0 / diagonal, DIAGONALS.1 / diagonal);
     let steps = ((hi / lo).ln() / STEP.ln()).ceil() as i32;
-    let judged: Vec<(f64, Fit)> = (0..=steps)
+    let judged: Vec<LifeSize> = (0..=steps)
         .into_par_iter()
-        .filter_map(|k| {
-            let factor = lo * STEP.powi(k);
-            judge(mesh, units, factor).map(|fit| (factor, fit))
-        })
+        .filter_map(|k| judge(mesh, units, lo * STEP.powi(k)))
         .collect();
-    let (factor, fit) = judged
+    let best = judged
         .into_iter()
-        .min_by(|a, b| a.1.badness().total_cmp(&b.1.badness()))
+        .min_by(|a, b| a.fit.badness().total_cmp(&b.fit.badness()))
         .ok_or_else(|| {
             Error::InvalidInput(
                 "face: at no scale between a face mask and a bust do the landmarks fit a face"
@@ -92,18 +102,23 @@ pub fn life_size_factor(mesh: &TriMesh, units: Units) -> Result<(f64, Fit)> {
             )
         })?;
     // One correction by the size the landmarks imply, kept if it fits at least as well.
-    let corrected = factor * (-fit.mean_log).exp();
+    let corrected = best.factor * (-best.fit.mean_log).exp();
     Ok(match judge(mesh, units, corrected) {
-        Some(better) if better.badness() <= fit.badness() => (corrected, better),
-        _ => (factor, fit),
+        Some(better) if better.fit.badness() <= best.fit.badness() => better,
+        _ => best,
     })
 }
 
 /// Detects the landmarks with the scan taken `factor` times its size and compares them with
 /// the adult norms; `None` when detection fails or measures too few pairs.
-fn judge(mesh: &TriMesh, units: Units, factor: f64) -> Option<Fit> {
+fn judge(mesh: &TriMesh, units: Units, factor: f64) -> Option<LifeSize> {
     let analysis = detect_at_scale(mesh, units, factor).ok()?;
-    fit_to_norms(&analysis, units.millimetres() * factor)
+    let fit = fit_to_norms(&analysis, units.millimetres() * factor)?;
+    Some(LifeSize {
+        factor,
+        fit,
+        analysis,
+    })
 }
 
 /// The log ratios of the measured pair distances (`mm` millimetres per scan unit) to the norms.
