@@ -117,7 +117,8 @@ fn the_successor_beats_the_best_peer_under_noise() {
 #[test]
 fn the_successor_stays_below_ten_percent_on_dense_noisy_meshes() {
     // σ = 0.05% of the bbox on 40k vertices (σ ≈ 9% of the edge); peers stay above 20%.
-    for surface in ["sphere", "ellipsoid"] {
+    // Measured: sphere 2.6%, ellipsoid 3.2%, torus (the worst surface) 9.3%.
+    for (surface, bound) in [("sphere", 0.06), ("ellipsoid", 0.06), ("torus", 0.1)] {
         let e = error(
             surface,
             40_000,
@@ -125,7 +126,7 @@ fn the_successor_stays_below_ten_percent_on_dense_noisy_meshes() {
             NoiseLevel::BboxFraction(0.0005),
             &successor(),
         );
-        assert!(e.rel_rms < 0.06, "{surface}: {e:?}");
+        assert!(e.rel_rms < bound, "{surface}: {e:?}");
     }
 }
 

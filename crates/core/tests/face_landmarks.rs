@@ -164,6 +164,13 @@ fn every_shared_face_gets_landmarks_or_a_clear_error() {
         let errors = errors(&found.landmarks, &reference(stem));
         let prn = errors.iter().find(|e| e.0 == "prn").unwrap().1;
         assert!(prn < 3.0, "{stem}: prn off by {prn:.1} mm");
+        if stem == "pymeshlab_face000_rangemap" {
+            // A mask narrower than an adult face: the alar window must not reach the cheek
+            // (25.8 and 15.9 mm off there; 8.5 and 10.9 mm on the nose).
+            for (name, e) in errors.iter().filter(|e| e.0.starts_with("al_")) {
+                assert!(*e < 12.0, "{stem}: {name} off by {e:.1} mm");
+            }
+        }
     }
     let Some(mesh) = face("demosthenes-low-res.obj") else {
         return;

@@ -197,7 +197,11 @@ fn run(mesh: &TriMesh, recipe: Recipe) -> CurvatureField {
 
 /// Smallest adaptive radius, in mean edge lengths: below it sections meet too few edges.
 const MIN_RADIUS_EDGES: f64 = 3.0;
-/// Largest adaptive radius, in mean edge lengths.
+/// Largest adaptive radius, in mean edge lengths. Dense noisy meshes reach it: at σ = 0.05%
+/// of the bounding box, 32 edges give a median error of 3.00% at 40k and 8.71% at 160k
+/// vertices (worst surface 10.1%). 48 edges gave 2.65% and 6.86% (worst 9.35%) but let flat
+/// parts beside a feature see it (the flat area of a plane with a bump fell by over 7%):
+/// the radius rule knows the curvature, not how fast it changes.
 const MAX_RADIUS_EDGES: f64 = 32.0;
 /// Passes with chord correction after the first: each lifts the chord points with the
 /// previous pass's curvature. Measured on the analytic suite at 10k vertices, clean: one

@@ -18,11 +18,12 @@
 //!   `en` the most concave point (least mean curvature) of the inner eye region 8–26 mm from
 //!   the midline and 16 mm below to 2 mm above `n`; `ex` the most concave point of the eye
 //!   fissure region 18–40 mm lateral to `en`, 6 mm below to 7 mm above it; `al` the most
-//!   lateral point of the nasal ala's side wall (normal facing sideways) between `sn` and
-//!   15 mm above; `sbal` the most concave point (least minimal curvature) of the alar base
-//!   between the midline side of `al` and `sn`; `ch` the lateral end of the mouth opening
-//!   when the mouth is open, else the minimum of the maximal principal curvature k1 (the
-//!   paper's criterion) beside `sto`. `en`, `ex` and `sbal` are chosen as a pair: the least
+//!   lateral point of the nasal ala's side wall (normal facing sideways) 6–30 mm from the
+//!   midline (scaled down on faces narrower than the adult mean biocular width), between
+//!   `sn` and 15 mm above; `sbal` the most concave point (least minimal curvature) of the
+//!   alar base between the midline side of `al` and `sn`; `ch` the lateral end of the mouth
+//!   opening when the mouth is open, else the minimum of the maximal principal curvature k1
+//!   (the paper's criterion) beside `sto`. `en`, `ex` and `sbal` are chosen as a pair: the least
 //!   summed curvature plus 0.001 per mm² of asymmetry between the two. Measured on the real
 //!   scans: the pairing moved the right exocanthion of stfaces_neutral from 7.7 to 1.8 mm and
 //!   left the other faces' landmarks as they were; the exocanthion window (it reached 12 mm
@@ -60,6 +61,8 @@ const SIDES: [(&str, f64); 2] = [("r", -1.0), ("l", 1.0)];
 const ASYMMETRY_COST: f64 = 0.001;
 /// Best candidates per side considered for a pair.
 const PAIR_CANDIDATES: usize = 80;
+/// Range of [`width_factor`]: beyond it the exocanthia are more likely wrong than the face.
+const WIDTH_RANGE: (f64, f64) = (0.6, 1.0);
 /// Curvature ball radius, mm.
 const CURVATURE_RADIUS: f64 = 3.0;
 
@@ -308,6 +311,7 @@ impl Face {
         };
         // The side index of a sign: 0 for the right (−1), 1 for the left (+1).
         let side = |sign: f64| usize::from(sign > 0.0);
+        let mut width = 1.0;
         if let Some(n) = at("n") {
             let en = self.symmetric_pair(|sign| self.endocanthion(n, sign));
             put("en", en.map(local), 0.7);
@@ -315,9 +319,10 @@ impl Face {
                 en[side(sign)].map_or_else(Vec::new, |en| self.exocanthion(self.local[en], sign))
             });
             put("ex", ex.map(local), 0.6);
+            width = width_factor(ex.map(local));
         }
         if let Some(sn) = at("sn") {
-            let al = SIDES.map(|(_, sign)| self.alare(sn, sign));
+            let al = SIDES.map(|(_, sign)| self.alare(sn, sign, width));
             put("al", al.map(local), 0.8);
             let sbal = self.symmetric_pair(|sign| {
                 al[side(sign)].map_or_else(Vec::new, |al| self.subalare(sn, self.local[al], sign))
@@ -492,11 +497,13 @@ impl Face {
         }))
     }
 
-    fn alare(&self, sn: Vec3, sign: f64) -> Option<usize> {
+    fn alare(&self, sn: Vec3, sign: f64, width: f64) -> Option<usize> {
         let wall = self
             .window(|p| {
                 let x = p.x * sign;
-                (6.0..30.0).contains(&x) && (sn.y..sn.y + 15.0).contains(&p.y) && p.z > sn.z - 20.0
+                (6.0 * width..30.0 * width).contains(&x)
+                    && (sn.y..sn.y + 15.0).contains(&p.y)
+                    && p.z > sn.z - 20.0
             })
             .filter(|&v| self.normals[v].x * sign > 0.7)
             .collect::<Vec<usize>>();
@@ -543,6 +550,19 @@ impl Face {
             .filter(|&v| k1(v) <= 0.5 * deepest)
             .max_by(|&a, &b| (self.local[a].x * sign).total_cmp(&(self.local[b].x * sign)))
             .map(|v| self.local[v])
+    }
+}
+
+/// The face's width relative to an adult's: the biocular width `ex_r–ex_l` over its adult
+/// mean (89.5 mm), within [`WIDTH_RANGE`]; 1 when an exocanthion is missing. The alar window
+/// scales with it, so on a narrow face (a child, a small mask) it does not reach the cheek
+/// (the range map's alare: 25.8 and 15.9 mm off on the cheek before, 8.5 and 10.9 mm after).
+/// The mouth-corner window does not: scaled, it moved facefuns_m46's left cheilion from 5.6
+/// to 6.7 mm off.
+fn width_factor(ex: [Option<Vec3>; 2]) -> f64 {
+    match ex {
+        [Some(r), Some(l)] => ((l.x - r.x) / 89.5).clamp(WIDTH_RANGE.0, WIDTH_RANGE.1),
+        _ => 1.0,
     }
 }
 
