@@ -75,7 +75,9 @@ impl CholeskyAnalysis {
                 Default::default(),
             )
             .map_err(|e| failure("the Cholesky factorisation", e))?;
-        Ok(CholeskyFactor::from_supernodal(symbolic, &values))
+        CholeskyFactor::from_supernodal(symbolic, &values).ok_or_else(|| {
+            Error::InvalidInput("Cholesky factorisation: the matrix has no entries".into())
+        })
     }
 }
 
@@ -94,15 +96,16 @@ pub struct CholeskyFactor {
 }
 
 impl CholeskyFactor {
-    /// Copies the non-zeros of faer's supernodal factor into compressed columns.
-    fn from_supernodal(symbolic: &SymbolicCholesky<usize>, values: &[f64]) -> Self {
+    /// Copies the non-zeros of faer's supernodal factor into compressed columns; `None` when
+    /// faer made a simplicial factor despite the forced threshold (a matrix without entries).
+    fn from_supernodal(symbolic: &SymbolicCholesky<usize>, values: &[f64]) -> Option<Self> {
         let n = symbolic.nrows();
         let order = match symbolic.perm() {
             Some(perm) => perm.arrays().0.iter().map(|&i| i as u32).collect(),
             None => (0..n as u32).collect(),
         };
         let SymbolicCholeskyRaw::Supernodal(supernodal) = symbolic.raw() else {
-            unreachable!("the analysis forces the supernodal factorisation")
+            return None;
         };
         let stored_below = values.len().saturating_sub(n);
         let mut factor = CholeskyFactor {
@@ -133,7 +136,7 @@ impl CholeskyFactor {
             }
         }
         factor.column_start.push(factor.rows.len());
-        factor
+        Some(factor)
     }
 
     /// Number of rows (and columns) of `A`.
@@ -262,6 +265,13 @@ mod tests {
                 .fold(0.0f64, |m, (s, t)| m.max((s - t).abs()));
             assert!(error < 1e-10 * scale, "error {error:e} (scale {scale})");
         }
+    }
+
+    #[test]
+    fn an_empty_matrix_is_an_error_not_a_panic() {
+        let empty = SparseColMat::<usize, f64>::try_new_from_triplets(0, 0, &[]).unwrap();
+        let factor = CholeskyAnalysis::new(empty.symbolic()).and_then(|a| a.factor(empty.as_ref()));
+        assert!(matches!(factor, Err(Error::InvalidInput(_))), "{factor:?}");
     }
 
     #[test]
