@@ -131,6 +131,20 @@ fn the_successor_stays_below_ten_percent_on_dense_noisy_meshes() {
 }
 
 #[test]
+fn the_successor_stays_below_ten_percent_at_160k_vertices() {
+    // The same noise on 160k vertices (σ ≈ 18% of the edge): the suite's median is 8.71%,
+    // the sphere 4.37% (one case here: each takes about a minute).
+    let e = error(
+        "sphere",
+        160_000,
+        Layout::Regular,
+        NoiseLevel::BboxFraction(0.0005),
+        &successor(),
+    );
+    assert!(e.rel_rms < 0.06, "{e:?}");
+}
+
+#[test]
 fn the_successor_classifies_saddles_and_bowls() {
     for surface in ["saddle", "paraboloid"] {
         for layout in [Layout::Regular, Layout::Irregular { seed: 3 }] {
