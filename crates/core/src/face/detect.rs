@@ -561,7 +561,9 @@ impl Face {
 /// to 6.7 mm off.
 fn width_factor(ex: [Option<Vec3>; 2]) -> f64 {
     match ex {
-        [Some(r), Some(l)] => ((l.x - r.x) / 89.5).clamp(WIDTH_RANGE.0, WIDTH_RANGE.1),
+        [Some(r), Some(l)] => {
+            ((l.x - r.x) / super::scale::BIOCULAR_WIDTH).clamp(WIDTH_RANGE.0, WIDTH_RANGE.1)
+        }
         _ => 1.0,
     }
 }

@@ -22,10 +22,13 @@ use crate::face::detect::{detect_at_scale, FaceAnalysis};
 use crate::face::landmark::Units;
 use crate::mesh::TriMesh;
 
+/// Adult mean biocular width `ex_r–ex_l`, mm.
+pub(super) const BIOCULAR_WIDTH: f64 = 89.5;
+
 /// Landmark pairs and their adult mean distance, mm.
 const NORMS: [(&str, &str, f64); 9] = [
     ("en_r", "en_l", 32.5),
-    ("ex_r", "ex_l", 89.5),
+    ("ex_r", "ex_l", BIOCULAR_WIDTH),
     ("al_r", "al_l", 33.0),
     ("ch_r", "ch_l", 51.5),
     ("n", "sn", 52.0),
