@@ -21,20 +21,20 @@
 //! a converged Steiner-point solution: mean signed error −3.5% and −40% at worst without the
 //! rule, −0.06% mean with it (k = 2); on smooth spheres and planes nothing changes.
 //!
-//! The fixed point of the paper's iteration is computed by a label-correcting sweep in order of
-//! increasing potential (Dijkstra-like, with re-insertion when a value improves), which
-//! touches each vertex a few times instead of iterating over the whole mesh until convergence.
+//! The fixed point of the paper's iteration is computed by one label-correcting sweep in order
+//! of increasing potential (Dijkstra-like, with re-insertion when a value improves, and
+//! Dijkstra's shortcut only where it provably changes nothing), which touches each vertex a
+//! few times instead of iterating over the whole mesh until convergence.
 //! [`DirectionSolver::fixed_point_residual`] checks that the result is that fixed point.
 //!
 //! Paths are traced back from the target by the same minimisation at arbitrary surface
 //! points, over the faces around the current point, so the path crosses faces (see
 //! [`DirectionSolver::trace`]).
 
-use std::collections::BinaryHeap;
-
 use rayon::prelude::*;
 
-use crate::geodesic::edge::{seed_vertices, Entry};
+use crate::geodesic::edge::seed_vertices;
+use crate::geodesic::queue::RadixQueue;
 use crate::geodesic::{DistanceField, SurfacePath};
 use crate::math::Vec3;
 use crate::mesh::{ClusterBuilder, RingCluster, TriMesh};
@@ -78,6 +78,8 @@ pub struct DirectionSolver<'a> {
     region: Option<Vec<bool>>,
     options: DirectionOptions,
     edge_ends: Vec<[u32; 2]>,
+    edge_lengths: Vec<EdgeLength>,
+    longest_edge: f64,
     /// For each vertex, the edges of its ring cluster (CSR).
     stencil_offsets: Vec<u32>,
     stencil_edges: Vec<u32>,
@@ -96,8 +98,11 @@ pub struct DirectionSolver<'a> {
 pub const MIN_CHORD_RATIO: f64 = 0.7;
 
 /// The cluster edges whose end points are reachable by admissible directions from `v`
-/// (see [`MIN_CHORD_RATIO`]). `local` maps vertices to cluster positions; it is all
-/// `u32::MAX` on entry and on return.
+/// (see [`MIN_CHORD_RATIO`]), without the spokes `(v, w)`: along a spoke the potential is
+/// linear in `t`, so it offers only `d(v)` or `d(w) + |v − w|`, and the rim edge `(w, w')` of
+/// a face `(v, w, w')` offers the latter too (neighbours are always admissible: their chord
+/// is their path). `local` maps vertices to cluster positions; it is all `u32::MAX` on entry
+/// and on return.
 fn admissible_edges(mesh: &TriMesh, v: u32, cluster: &RingCluster, local: &mut [u32]) -> Vec<u32> {
     let conn = mesh.connectivity();
     for (i, &w) in cluster.vertices.iter().enumerate() {
@@ -112,7 +117,10 @@ fn admissible_edges(mesh: &TriMesh, v: u32, cluster: &RingCluster, local: &mut [
         .edges
         .iter()
         .copied()
-        .filter(|&e| conn.edge_vertices(e).iter().all(|&w| admissible(w)))
+        .filter(|&e| {
+            let ends = conn.edge_vertices(e);
+            !ends.contains(&v) && ends.iter().all(|&w| admissible(w))
+        })
         .collect();
     for &w in &cluster.vertices {
         local[w as usize] = u32::MAX;
@@ -183,6 +191,98 @@ fn range(offsets: &[u32], i: u32) -> std::ops::Range<usize> {
     offsets[i as usize] as usize..offsets[i as usize + 1] as usize
 }
 
+/// Exact distances from `sources` at `targets`, computed on the part of `mesh` on the
+/// vertices `part` (which must hold the sources' faces); targets outside the part or not
+/// reached inside it get none, and so do all when the exact method rejects the part.
+fn exact_on_part(
+    mesh: &TriMesh,
+    part: &[u32],
+    sources: &[SurfacePoint],
+    targets: &[u32],
+) -> Vec<(u32, f64)> {
+    let Ok((sub, vertices, faces)) = mesh.submesh_with_faces(part) else {
+        return Vec::new();
+    };
+    let mut vertex_index = vec![u32::MAX; mesh.vertex_count()];
+    for (k, &v) in vertices.iter().enumerate() {
+        vertex_index[v as usize] = k as u32;
+    }
+    let mut face_index = vec![u32::MAX; mesh.face_count()];
+    for (k, &f) in faces.iter().enumerate() {
+        face_index[f as usize] = k as u32;
+    }
+    let Some(local_sources) = sources
+        .iter()
+        .map(|&s| point_in_part(mesh, s, &vertex_index, &face_index))
+        .collect::<Option<Vec<SurfacePoint>>>()
+    else {
+        return Vec::new();
+    };
+    let local = |v: u32| Some(vertex_index[v as usize]).filter(|&k| k != u32::MAX);
+    let local_targets: Vec<SurfacePoint> = targets
+        .iter()
+        .filter_map(|&v| local(v).map(SurfacePoint::Vertex))
+        .collect();
+    let Ok(mut exact) = crate::geodesic::exact::ExactSolver::new(&sub) else {
+        return Vec::new();
+    };
+    let (field, _) = exact.distances_until(&local_sources, &local_targets);
+    targets
+        .iter()
+        .filter_map(|&v| local(v).and_then(|k| field.get(k)).map(|d| (v, d)))
+        .collect()
+}
+
+/// `p` in the numbering of a part of `mesh` (`None` if its face is not in the part): an
+/// edge point becomes a point of the edge's first face.
+fn point_in_part(
+    mesh: &TriMesh,
+    p: SurfacePoint,
+    vertex_index: &[u32],
+    face_index: &[u32],
+) -> Option<SurfacePoint> {
+    let kept = |i: u32| Some(i).filter(|&i| i != u32::MAX);
+    match p {
+        SurfacePoint::Vertex(v) => kept(vertex_index[v as usize]).map(SurfacePoint::Vertex),
+        SurfacePoint::Face { face, bary } => {
+            kept(face_index[face as usize]).map(|face| SurfacePoint::Face { face, bary })
+        }
+        SurfacePoint::Edge { edge, t } => {
+            let conn = mesh.connectivity();
+            let [a, b] = conn.edge_vertices(edge);
+            let face = conn.face(conn.edge_halfedge(edge));
+            let corners = mesh.faces()[face as usize];
+            let bary = corners.map(|c| {
+                if c == a {
+                    1.0 - t
+                } else if c == b {
+                    t
+                } else {
+                    0.0
+                }
+            });
+            kept(face_index[face as usize]).map(|face| SurfacePoint::Face { face, bary })
+        }
+    }
+}
+
+/// An edge's length and its inverse, kept per edge for the minimisation.
+#[derive(Clone, Copy, Debug)]
+struct EdgeLength {
+    value: f64,
+    inverse: f64,
+}
+
+impl EdgeLength {
+    fn between(a: Vec3, b: Vec3) -> Self {
+        let value = a.distance(b);
+        EdgeLength {
+            value,
+            inverse: 1.0 / value,
+        }
+    }
+}
+
 /// Minimises `(1 − t) da + t db + |s − (a + t (b − a))|` over `t ∈ [0, 1]`; returns the value
 /// and `t`. Infinite end values restrict the choice to the other end.
 pub(crate) fn edge_minimum(
@@ -191,6 +291,18 @@ pub(crate) fn edge_minimum(
     b: Vec3,
     da: f64,
     db: f64,
+    samples: Option<u32>,
+) -> Option<(f64, f64)> {
+    minimum_on_edge(s, [a, b], EdgeLength::between(a, b), [da, db], samples)
+}
+
+/// [`edge_minimum`] with the edge's length known.
+#[inline]
+fn minimum_on_edge(
+    s: Vec3,
+    [a, b]: [Vec3; 2],
+    length: EdgeLength,
+    [da, db]: [f64; 2],
     samples: Option<u32>,
 ) -> Option<(f64, f64)> {
     match (da.is_finite(), db.is_finite()) {
@@ -207,24 +319,49 @@ pub(crate) fn edge_minimum(
             .map(|t| (value(t), t))
             .min_by(|x, y| x.0.total_cmp(&y.0));
     }
-    let e = b - a;
-    let len = e.norm();
-    if len == 0.0 {
+    if length.value == 0.0 {
         return Some((da.min(db) + s.distance(a), 0.0));
     }
-    let q = s - a;
-    let xs = q.dot(e) / len;
-    let h = q.cross(e).norm() / len;
-    let slope = (db - da) / len;
-    let x = if slope.abs() < 1.0 {
-        (xs - slope * h / (1.0 - slope * slope).sqrt()).clamp(0.0, len)
-    } else if slope > 0.0 {
-        0.0
+    Some(continuous_edge_minimum(s, [a, b], length, [da, db]))
+}
+
+/// [`edge_minimum`] over the whole edge (finite ends, positive length). With `x` the
+/// position along the edge, `x_s` and `h` the foot and height of `s`, and `δ` the slope of
+/// the potential, the minimiser is `x = x_s − δ h / √(1 − δ²)` when `|δ| < 1`, where the value
+/// is `d(a) + δ x_s + h √(1 − δ²)`; otherwise, or when `x` leaves the edge, it is an end.
+#[inline]
+fn continuous_edge_minimum(
+    s: Vec3,
+    [a, b]: [Vec3; 2],
+    length: EdgeLength,
+    [da, db]: [f64; 2],
+) -> (f64, f64) {
+    let EdgeLength {
+        value: len,
+        inverse,
+    } = length;
+    let (q, e) = (s - a, b - a);
+    let xs = q.dot(e) * inverse;
+    let slope = (db - da) * inverse;
+    if slope.abs() < 1.0 {
+        let h = q.cross(e).norm() * inverse;
+        let c = (1.0 - slope * slope).sqrt();
+        // x < 0 or x > len, multiplied through by c > 0.
+        let offset = slope * h;
+        if offset > xs * c {
+            return (da + q.norm(), 0.0);
+        }
+        if offset < (xs - len) * c {
+            return (db + s.distance(b), 1.0);
+        }
+        let x = xs - offset / c;
+        return (da + slope * xs + h * c, x * inverse);
+    }
+    if slope > 0.0 {
+        (da + q.norm(), 0.0)
     } else {
-        len
-    };
-    let along = x - xs;
-    Some((da + slope * x + (along * along + h * h).sqrt(), x / len))
+        (db + s.distance(b), 1.0)
+    }
 }
 
 impl<'a> DirectionSolver<'a> {
@@ -266,6 +403,11 @@ impl<'a> DirectionSolver<'a> {
         let edge_ends: Vec<[u32; 2]> = (0..conn.edge_count() as u32)
             .map(|e| conn.edge_vertices(e))
             .collect();
+        let edge_lengths: Vec<EdgeLength> = edge_ends
+            .iter()
+            .map(|&[a, b]| EdgeLength::between(mesh.position(a), mesh.position(b)))
+            .collect();
+        let longest_edge = edge_lengths.iter().map(|l| l.value).fold(0.0, f64::max);
         let (incident_offsets, incident) = {
             let flat: Vec<u32> = edge_ends.iter().flatten().copied().collect();
             let pairs: Vec<u32> = (0..=flat.len() as u32).step_by(2).collect();
@@ -277,6 +419,8 @@ impl<'a> DirectionSolver<'a> {
             region,
             options: DirectionOptions { rings, ..options },
             edge_ends,
+            edge_lengths,
+            longest_edge,
             stencil_offsets,
             stencil_edges,
             dependent_offsets,
@@ -295,12 +439,11 @@ impl<'a> DirectionSolver<'a> {
     fn update(&self, dist: &[f64], v: u32, e: u32) -> Option<f64> {
         let [a, b] = self.edge_ends[e as usize];
         let p = |i: u32| self.mesh.position(i);
-        edge_minimum(
+        minimum_on_edge(
             p(v),
-            p(a),
-            p(b),
-            dist[a as usize],
-            dist[b as usize],
+            [p(a), p(b)],
+            self.edge_lengths[e as usize],
+            [dist[a as usize], dist[b as usize]],
             self.options.directions_per_edge,
         )
         .map(|(value, _)| value)
@@ -325,63 +468,54 @@ impl<'a> DirectionSolver<'a> {
     fn solve(&self, sources: &[SurfacePoint]) -> DistanceField {
         let n = self.mesh.vertex_count();
         let mut dist = vec![f64::INFINITY; n];
-        let mut heap = BinaryHeap::new();
+        let mut queue = RadixQueue::default();
         for (v, d) in seed_vertices(self.mesh, sources) {
             if d < dist[v as usize] {
                 dist[v as usize] = d;
-                heap.push(Entry { key: d, vertex: v });
+                queue.push(d, (v, d));
             }
         }
         let start = self.exact_start(sources);
         for &(v, d) in &start {
             dist[v as usize] = d;
-            heap.push(Entry { key: d, vertex: v });
+            queue.push(d, (v, d));
         }
-        let mut fixed = vec![false; n];
+        let mut active: Vec<bool> = match &self.region {
+            Some(region) => region.clone(),
+            None => vec![true; n],
+        };
         for &(v, _) in &start {
-            fixed[v as usize] = true;
+            active[v as usize] = false;
         }
-        let active =
-            |v: u32| !fixed[v as usize] && self.region.as_ref().is_none_or(|a| a[v as usize]);
-        // Label-setting pass: vertices settled before the current one are not revisited.
-        self.propagate(&mut dist, &mut heap, &active, true);
-        // Correcting pass: wherever one more sweep of the iteration would still lower a value,
-        // propagate without the shortcut until nothing changes (the exact fixed point).
-        let improved: Vec<(u32, f64)> = (0..n as u32)
-            .into_par_iter()
-            .filter(|&v| active(v))
-            .filter_map(|v| {
-                let best = self.stencil_minimum(&dist, v);
-                (best < dist[v as usize]).then_some((v, best))
-            })
-            .collect();
-        for (v, best) in improved {
-            dist[v as usize] = best;
-            heap.push(Entry {
-                key: best,
-                vertex: v,
-            });
-        }
-        self.propagate(&mut dist, &mut heap, &active, false);
+        self.propagate(&mut dist, &mut queue, &active);
         DistanceField::new(dist)
     }
 
     /// Exact distances at the vertices within [`DirectionOptions::exact_start`] mean edge
-    /// lengths of a source (empty when disabled or when the exact method rejects the mesh).
+    /// lengths `R` (in space) of a source (empty when disabled or when the exact method
+    /// rejects the mesh around the sources). A path of length `≤ L` stays within `L` of its
+    /// source, on faces whose corners are within `L` plus the longest edge, so the exact run
+    /// needs only that part of the mesh: first `L = 2R`, doubled until every one of those
+    /// vertices is found within `L` (across a fold or a slit the way can be much longer than
+    /// the chord; a vertex on another piece of the mesh takes the whole mesh).
     fn exact_start(&self, sources: &[SurfacePoint]) -> Vec<(u32, f64)> {
         let radius = self.options.exact_start * self.mesh.mean_edge_length();
         let near = self.near_sources(sources, radius);
         if near.is_empty() {
             return Vec::new();
         }
-        let Ok(mut exact) = crate::geodesic::exact::ExactSolver::new(self.mesh) else {
-            return Vec::new();
-        };
-        let targets: Vec<SurfacePoint> = near.iter().map(|&v| SurfacePoint::Vertex(v)).collect();
-        let (field, _) = exact.distances_until(sources, &targets);
-        near.into_iter()
-            .filter_map(|v| field.get(v).map(|d| (v, d)))
-            .collect()
+        let span = self.mesh.bounding_box().map_or(0.0, |b| b.diagonal());
+        let mut length = 2.0 * radius;
+        loop {
+            let reach = length + self.longest_edge;
+            let part = self.vertices_within(sources, reach);
+            let found = exact_on_part(self.mesh, &part, sources, &near);
+            let proven = found.len() == near.len() && found.iter().all(|&(_, d)| d <= length);
+            if proven || reach > span {
+                return found;
+            }
+            length *= 2.0;
+        }
     }
 
     /// Active vertices closer than `radius` (in space) to a source.
@@ -389,9 +523,17 @@ impl<'a> DirectionSolver<'a> {
         if radius <= 0.0 {
             return Vec::new();
         }
+        let mut near = self.vertices_within(sources, radius);
+        near.retain(|&v| self.region.as_ref().is_none_or(|a| a[v as usize]));
+        near
+    }
+
+    /// Vertices of faces closer than `radius` (in space) to a source.
+    fn vertices_within(&self, sources: &[SurfacePoint], radius: f64) -> Vec<u32> {
+        let conn = self.mesh.connectivity();
         let points: Vec<Vec3> = sources.iter().map(|s| s.position(self.mesh)).collect();
         (0..self.mesh.vertex_count() as u32)
-            .filter(|&v| self.region.as_ref().is_none_or(|a| a[v as usize]))
+            .filter(|&v| !conn.is_unused_vertex(v))
             .filter(|&v| {
                 points
                     .iter()
@@ -401,35 +543,49 @@ impl<'a> DirectionSolver<'a> {
     }
 
     /// Pops vertices in order of potential and updates the vertices whose clusters contain an
-    /// edge at the popped vertex. With `settle`, vertices whose value is already below the
-    /// popped one are skipped (Dijkstra's rule), which is fast but may stop slightly above the
-    /// fixed point; without it, this is exact label correcting.
-    fn propagate(
-        &self,
-        dist: &mut [f64],
-        heap: &mut BinaryHeap<Entry>,
-        active: &impl Fn(u32) -> bool,
-        settle: bool,
-    ) {
-        while let Some(Entry { key, vertex: u }) = heap.pop() {
+    /// edge at the popped vertex, re-inserting a vertex whenever its value drops, until the
+    /// queue is empty; the result is the fixed point of the paper's iteration.
+    ///
+    /// An edge is minimised over only once both of its ends have been popped; until then the
+    /// popped end `u` offers its own value, `d(u) + |v − u|` (the edge's end point, and all
+    /// of the edge when the other end is never reached). Dijkstra's shortcut skips a vertex
+    /// `v` already at or below `d(u)` only where that provably changes nothing: for the end
+    /// point always, for the whole edge when its other end `w` is not below `d(v)` either
+    /// (the candidate is at least `min(d(u), d(w)) ≥ d(v)`, and stays so since values only
+    /// drop). So every cluster edge is minimised for every dependent at the last pop of its
+    /// later end, with both values final, or is proven unable to lower it, and no further
+    /// sweep over the mesh is needed to reach the fixed point. Measured on the 40k icosphere
+    /// (k = 2), this and leaving out the spokes ([`admissible_edges`]) halve the solve time
+    /// against minimising every edge at both pops and checking the fixed point afterwards;
+    /// the values are the same to the last bit.
+    fn propagate(&self, dist: &mut [f64], queue: &mut RadixQueue<(u32, f64)>, active: &[bool]) {
+        let mut popped = vec![false; dist.len()];
+        while let Some((_, (u, key))) = queue.pop() {
             if key > dist[u as usize] {
                 continue;
             }
+            popped[u as usize] = true;
             for &e in &self.incident[range(&self.incident_offsets, u)] {
+                let [a, b] = self.edge_ends[e as usize];
+                let w = if a == u { b } else { a };
+                let both = popped[w as usize];
                 for &v in &self.dependents[range(&self.dependent_offsets, e)] {
                     let current = dist[v as usize];
-                    if (settle && current <= key) || !active(v) {
+                    let settled = current <= key && (!both || dist[w as usize] >= current);
+                    if settled || !active[v as usize] {
                         continue;
                     }
-                    let Some(candidate) = self.update(dist, v, e) else {
-                        continue;
+                    let candidate = if both {
+                        let Some(c) = self.update(dist, v, e) else {
+                            continue;
+                        };
+                        c
+                    } else {
+                        key + self.mesh.position(v).distance(self.mesh.position(u))
                     };
                     if candidate < current && current - candidate > 1e-14 * candidate {
                         dist[v as usize] = candidate;
-                        heap.push(Entry {
-                            key: candidate,
-                            vertex: v,
-                        });
+                        queue.push(candidate, (v, candidate));
                     }
                 }
             }
@@ -448,9 +604,8 @@ impl<'a> DirectionSolver<'a> {
     /// outside the exact start region of `sources` (0 at the fixed point, up to rounding).
     pub fn fixed_point_residual(&self, sources: &[SurfacePoint], field: &DistanceField) -> f64 {
         let dist = field.as_slice();
-        let radius = self.options.exact_start * self.mesh.mean_edge_length();
         let mut start = vec![false; self.mesh.vertex_count()];
-        for v in self.near_sources(sources, radius) {
+        for (v, _) in self.exact_start(sources) {
             start[v as usize] = true;
         }
         (0..self.mesh.vertex_count() as u32)
@@ -483,5 +638,74 @@ impl<'a> DirectionSolver<'a> {
             target,
             self.options.directions_per_edge,
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes;
+
+    /// A plane grid folded into a sharp V along x = 0 (opening angle 23°): vertices across
+    /// the crease are close in space but far along the surface, so some directions are not
+    /// admissible.
+    fn folded_grid() -> TriMesh {
+        let grid = shapes::plane_grid(16, 16, 2.0, 2.0);
+        let (positions, faces) = grid.into_parts();
+        let folded = positions
+            .into_iter()
+            .map(|p| Vec3::new(p.x - 1.0, p.y, 5.0 * (p.x - 1.0).abs()))
+            .collect();
+        TriMesh::new(folded, faces).unwrap()
+    }
+
+    #[test]
+    fn leaving_out_the_spokes_keeps_the_papers_update() {
+        let mut rng = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut random = move || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut folds = 0;
+        for mesh in [shapes::jittered_sphere(1.0, 3, 0.3, 5), folded_grid()] {
+            let conn = mesh.connectivity();
+            let dist: Vec<f64> = (0..mesh.vertex_count()).map(|_| 2.0 * random()).collect();
+            let mut builder = ClusterBuilder::new(conn);
+            let mut cluster = RingCluster::default();
+            let mut local = vec![u32::MAX; mesh.vertex_count()];
+            for rings in 1..=3 {
+                for v in 0..mesh.vertex_count() as u32 {
+                    builder.build(conn, v, rings, &mut cluster);
+                    let kept = admissible_edges(&mesh, v, &cluster, &mut local);
+                    let spokes = cluster
+                        .edges
+                        .iter()
+                        .copied()
+                        .filter(|&e| conn.edge_vertices(e).contains(&v));
+                    let all: Vec<u32> = kept.iter().copied().chain(spokes).collect();
+                    let in_cluster = cluster.edges.len();
+                    folds += usize::from(all.len() < in_cluster);
+                    let minimum = |edges: &[u32]| {
+                        edges
+                            .iter()
+                            .filter_map(|&e| {
+                                let [a, b] = conn.edge_vertices(e);
+                                let p = |i: u32| mesh.position(i);
+                                let (da, db) = (dist[a as usize], dist[b as usize]);
+                                edge_minimum(p(v), p(a), p(b), da, db, None)
+                            })
+                            .fold(dist[v as usize], |m, (value, _)| m.min(value))
+                    };
+                    let (full, lean) = (minimum(&all), minimum(&kept));
+                    assert!(
+                        lean >= full && lean - full <= 1e-14 * full,
+                        "vertex {v}, rings {rings}: {lean} vs {full}"
+                    );
+                }
+            }
+        }
+        assert!(folds > 0, "the fold leaves every direction admissible");
     }
 }

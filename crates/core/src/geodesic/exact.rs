@@ -77,7 +77,6 @@
 
 mod propagate;
 mod query;
-mod queue;
 mod surface;
 mod window;
 

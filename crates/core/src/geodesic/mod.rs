@@ -16,6 +16,7 @@ pub mod directions;
 pub mod edge;
 pub mod exact;
 pub mod heat;
+mod queue;
 pub mod refine;
 mod region;
 pub mod shorten;

@@ -126,6 +126,19 @@ impl TriMesh {
     /// assert_eq!(originals, vec![0, 1, 3, 4]);
     /// ```
     pub fn submesh(&self, vertices: &[u32]) -> Result<(TriMesh, Vec<u32>)> {
+        self.submesh_with_faces(vertices)
+            .map(|(part, originals, _)| (part, originals))
+    }
+
+    /// [`Self::submesh`], also giving for each face of the new mesh its index here.
+    ///
+    /// ```
+    /// let grid = trimetric::shapes::plane_grid(2, 2, 1.0, 1.0);
+    /// let (part, _, faces) = grid.submesh_with_faces(&[1, 2, 4, 5]).unwrap();
+    /// assert_eq!(faces.len(), part.face_count());
+    /// assert!(faces.iter().all(|&f| grid.faces()[f as usize].iter().all(|v| [1, 2, 4, 5].contains(v))));
+    /// ```
+    pub fn submesh_with_faces(&self, vertices: &[u32]) -> Result<(TriMesh, Vec<u32>, Vec<u32>)> {
         let mut index = vec![u32::MAX; self.vertex_count()];
         let mut originals = vertices.to_vec();
         originals.sort_unstable();
@@ -136,14 +149,19 @@ impl TriMesh {
             })?;
             *slot = k as u32;
         }
-        let faces: Vec<[u32; 3]> = self
-            .faces
+        let kept: Vec<u32> = (0..self.faces.len() as u32)
+            .filter(|&f| {
+                self.faces[f as usize]
+                    .iter()
+                    .all(|&v| index[v as usize] != u32::MAX)
+            })
+            .collect();
+        let faces = kept
             .iter()
-            .filter(|f| f.iter().all(|&v| index[v as usize] != u32::MAX))
-            .map(|f| f.map(|v| index[v as usize]))
+            .map(|&f| self.faces[f as usize].map(|v| index[v as usize]))
             .collect();
         let positions = originals.iter().map(|&v| self.position(v)).collect();
-        Ok((TriMesh::new(positions, faces)?, originals))
+        Ok((TriMesh::new(positions, faces)?, originals, kept))
     }
 
     /// Takes the mesh apart into positions and faces.

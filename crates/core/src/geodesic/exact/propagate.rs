@@ -11,10 +11,10 @@
 
 use crate::surface_point::SurfacePoint;
 
-use super::queue::RadixQueue;
 use super::surface::{opposite_halfedge, Surface};
 use super::window::MIN_WINDOW_REL;
 use super::window::{split_overlap, Beam, State, Window};
+use crate::geodesic::queue::RadixQueue;
 use crate::geodesic::region::Region;
 
 /// A source is snapped to a vertex or edge when its barycentric coordinates are this close to

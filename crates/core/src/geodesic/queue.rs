@@ -1,7 +1,7 @@
-//! A radix heap: the priority queue of the propagation.
+//! A radix heap: the priority queue of the exact and the direction method's propagation.
 //!
-//! Keys never drop below the last popped one (children are never closer than their parent),
-//! which is all a radix heap needs. Items are bucketed by the highest bit in which their key
+//! Keys never drop below the last popped one (children are never closer than their parent;
+//! a rare key below it is raised to it), which is all a radix heap needs. Items are bucketed by the highest bit in which their key
 //! differs from the last popped key, so a push is O(1) and each item moves down at most
 //! 64 times over its life: far fewer cache misses than a binary heap of millions of entries.
 
@@ -11,7 +11,7 @@ fn bits(key: f64) -> u64 {
 }
 
 /// A monotone min-priority queue of `(key, item)` pairs.
-pub(super) struct RadixQueue<T> {
+pub(crate) struct RadixQueue<T> {
     buckets: Vec<Vec<(u64, T)>>,
     scratch: Vec<(u64, T)>,
     last: u64,
