@@ -86,6 +86,9 @@ pub struct DirectionSolver<'a> {
     /// For each edge, the vertices whose cluster contains it (CSR).
     dependent_offsets: Vec<u32>,
     dependents: Vec<u32>,
+    /// The distance from each entry of `dependents` to its edge, rounded down: with the
+    /// smaller end value it bounds the edge's candidate from below.
+    gaps: Vec<f32>,
     /// Edges incident to each vertex (CSR), to find what a settled vertex changes.
     incident_offsets: Vec<u32>,
     incident: Vec<u32>,
@@ -266,6 +269,20 @@ fn point_in_part(
     }
 }
 
+/// The distance from `s` to the segment `ab`, rounded down to `f32`.
+fn gap_below(s: Vec3, a: Vec3, b: Vec3) -> f32 {
+    let e = b - a;
+    let length_squared = e.dot(e);
+    let t = if length_squared > 0.0 {
+        ((s - a).dot(e) / length_squared).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let gap = s.distance(a.lerp(b, t));
+    // Rounding to nearest moves by at most 2⁻²⁴ relative; shrinking first keeps it below.
+    (gap * (1.0 - 1e-6)) as f32
+}
+
 /// An edge's length and its inverse, kept per edge for the minimisation.
 #[derive(Clone, Copy, Debug)]
 struct EdgeLength {
@@ -408,6 +425,15 @@ impl<'a> DirectionSolver<'a> {
             .map(|&[a, b]| EdgeLength::between(mesh.position(a), mesh.position(b)))
             .collect();
         let longest_edge = edge_lengths.iter().map(|l| l.value).fold(0.0, f64::max);
+        let gaps = (0..conn.edge_count() as u32)
+            .into_par_iter()
+            .flat_map_iter(|e| {
+                let [a, b] = edge_ends[e as usize].map(|i| mesh.position(i));
+                dependents[range(&dependent_offsets, e)]
+                    .iter()
+                    .map(move |&v| gap_below(mesh.position(v), a, b))
+            })
+            .collect();
         let (incident_offsets, incident) = {
             let flat: Vec<u32> = edge_ends.iter().flatten().copied().collect();
             let pairs: Vec<u32> = (0..=flat.len() as u32).step_by(2).collect();
@@ -425,6 +451,7 @@ impl<'a> DirectionSolver<'a> {
             stencil_edges,
             dependent_offsets,
             dependents,
+            gaps,
             incident_offsets,
             incident,
         }
@@ -569,10 +596,14 @@ impl<'a> DirectionSolver<'a> {
                 let [a, b] = self.edge_ends[e as usize];
                 let w = if a == u { b } else { a };
                 let both = popped[w as usize];
-                for &v in &self.dependents[range(&self.dependent_offsets, e)] {
+                let entries = range(&self.dependent_offsets, e);
+                for (&v, &gap) in self.dependents[entries.clone()]
+                    .iter()
+                    .zip(&self.gaps[entries])
+                {
                     let current = dist[v as usize];
-                    let settled = current <= key && (!both || dist[w as usize] >= current);
-                    if settled || !active[v as usize] {
+                    let nearest = if both { key.min(dist[w as usize]) } else { key };
+                    if nearest + f64::from(gap) >= current || !active[v as usize] {
                         continue;
                     }
                     let candidate = if both {
