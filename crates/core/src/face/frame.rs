@@ -1,7 +1,7 @@
 //! The face's frame (nose tip, up, forward) and its mid-sagittal plane, found in any pose.
 //!
-//! How ([`detect_frame`]), with lengths in millimetres:
-//! 1. The surface is sampled every 2 mm ([`Cloud`]). Each sample's *protrusion* is its height
+//! How (`detect_frame`), with lengths in millimetres:
+//! 1. The surface is sampled every 2 mm (`Cloud`). Each sample's *protrusion* is its height
 //!    along its normal above the centroid of the surface within 25 mm: the nose tip is the
 //!    most protruding point of a face at that scale (chin, brows, cheeks and the back of a
 //!    head are flatter).

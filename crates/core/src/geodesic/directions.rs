@@ -575,16 +575,16 @@ impl<'a> DirectionSolver<'a> {
     ///
     /// An edge is minimised over only once both of its ends have been popped; until then the
     /// popped end `u` offers its own value, `d(u) + |v − u|` (the edge's end point, and all
-    /// of the edge when the other end is never reached). Dijkstra's shortcut skips a vertex
-    /// `v` already at or below `d(u)` only where that provably changes nothing: for the end
-    /// point always, for the whole edge when its other end `w` is not below `d(v)` either
-    /// (the candidate is at least `min(d(u), d(w)) ≥ d(v)`, and stays so since values only
-    /// drop). So every cluster edge is minimised for every dependent at the last pop of its
-    /// later end, with both values final, or is proven unable to lower it, and no further
-    /// sweep over the mesh is needed to reach the fixed point. Measured on the 40k icosphere
-    /// (k = 2), this and leaving out the spokes ([`admissible_edges`]) halve the solve time
-    /// against minimising every edge at both pops and checking the fixed point afterwards;
-    /// the values are the same to the last bit.
+    /// of the edge when the other end is never reached). An edge's candidate for `v` is at
+    /// least its smaller end value plus the distance from `v` to the edge (the stored gap),
+    /// so where that bound is not below `d(v)` the edge is skipped: it cannot lower `v` now,
+    /// nor later, since values only drop (this is Dijkstra's shortcut where it is safe). So
+    /// every cluster edge is minimised for every dependent at the last pop of its later end,
+    /// with both values final, or is proven unable to lower it, and no further sweep over the
+    /// mesh is needed to reach the fixed point. Measured on the 40k icosphere (k = 2), this,
+    /// the gaps and leaving out the spokes ([`admissible_edges`]) take the solve from 197 to
+    /// 66 ms against minimising every edge at both pops and checking the fixed point
+    /// afterwards; the values are the same to the last bit.
     fn propagate(&self, dist: &mut [f64], queue: &mut RadixQueue<(u32, f64)>, active: &[bool]) {
         let mut popped = vec![false; dist.len()];
         while let Some((_, (u, key))) = queue.pop() {
