@@ -37,7 +37,7 @@ use crate::geodesic::edge::seed_vertices;
 use crate::geodesic::queue::RadixQueue;
 use crate::geodesic::{DistanceField, SurfacePath};
 use crate::math::Vec3;
-use crate::mesh::{ClusterBuilder, RingCluster, TriMesh};
+use crate::mesh::{ClusterBuilder, Connectivity, RingCluster, TriMesh};
 use crate::surface_point::SurfacePoint;
 
 /// Options of the direction method. The defaults are the paper's recommended setting with
@@ -106,23 +106,32 @@ pub const MIN_CHORD_RATIO: f64 = 0.7;
 /// a face `(v, w, w')` offers the latter too (neighbours are always admissible: their chord
 /// is their path). `local` maps vertices to cluster positions; it is all `u32::MAX` on entry
 /// and on return.
-fn admissible_edges(mesh: &TriMesh, v: u32, cluster: &RingCluster, local: &mut [u32]) -> Vec<u32> {
+fn admissible_edges(
+    mesh: &TriMesh,
+    lengths: &[EdgeLength],
+    v: u32,
+    cluster: &RingCluster,
+    local: &mut [u32],
+) -> Vec<u32> {
     let conn = mesh.connectivity();
     for (i, &w) in cluster.vertices.iter().enumerate() {
         local[w as usize] = i as u32;
     }
-    let path = cluster_path_lengths(mesh, cluster, local);
-    let admissible = |w: u32| {
-        let i = local[w as usize] as usize;
-        mesh.position(v).distance(mesh.position(w)) >= MIN_CHORD_RATIO * path[i]
-    };
+    let path = cluster_path_lengths(conn, lengths, cluster, local);
+    let centre = mesh.position(v);
+    let admissible: Vec<bool> = cluster
+        .vertices
+        .iter()
+        .zip(&path)
+        .map(|(&w, &p)| centre.distance(mesh.position(w)) >= MIN_CHORD_RATIO * p)
+        .collect();
     let edges = cluster
         .edges
         .iter()
         .copied()
         .filter(|&e| {
             let ends = conn.edge_vertices(e);
-            !ends.contains(&v) && ends.iter().all(|&w| admissible(w))
+            !ends.contains(&v) && ends.iter().all(|&w| admissible[local[w as usize] as usize])
         })
         .collect();
     for &w in &cluster.vertices {
@@ -134,8 +143,12 @@ fn admissible_edges(mesh: &TriMesh, v: u32, cluster: &RingCluster, local: &mut [
 /// Edge-path distance from the centre to every cluster vertex along the cluster's own edges
 /// (Bellman–Ford sweeps over the few dozen edges until nothing changes; the sweeps follow
 /// the ring order, so two or three suffice).
-fn cluster_path_lengths(mesh: &TriMesh, cluster: &RingCluster, local: &[u32]) -> Vec<f64> {
-    let conn = mesh.connectivity();
+fn cluster_path_lengths(
+    conn: &Connectivity,
+    lengths: &[EdgeLength],
+    cluster: &RingCluster,
+    local: &[u32],
+) -> Vec<f64> {
     let mut dist = vec![f64::INFINITY; cluster.vertices.len()];
     dist[0] = 0.0;
     for _ in 0..cluster.vertices.len() {
@@ -143,7 +156,7 @@ fn cluster_path_lengths(mesh: &TriMesh, cluster: &RingCluster, local: &[u32]) ->
         for &e in &cluster.edges {
             let [a, b] = conn.edge_vertices(e);
             let (i, j) = (local[a as usize] as usize, local[b as usize] as usize);
-            let l = mesh.position(a).distance(mesh.position(b));
+            let l = lengths[e as usize].value;
             if dist[i] + l < dist[j] {
                 dist[j] = dist[i] + l;
                 changed = true;
@@ -300,6 +313,17 @@ impl EdgeLength {
     }
 }
 
+/// The length of every edge of `mesh`.
+fn edge_lengths(mesh: &TriMesh) -> Vec<EdgeLength> {
+    let conn = mesh.connectivity();
+    (0..conn.edge_count() as u32)
+        .map(|e| {
+            let [a, b] = conn.edge_vertices(e);
+            EdgeLength::between(mesh.position(a), mesh.position(b))
+        })
+        .collect()
+}
+
 /// Minimises `(1 − t) da + t db + |s − (a + t (b − a))|` over `t ∈ [0, 1]`; returns the value
 /// and `t`. Infinite end values restrict the choice to the other end.
 pub(crate) fn edge_minimum(
@@ -398,8 +422,14 @@ impl<'a> DirectionSolver<'a> {
         let conn = mesh.connectivity();
         let rings = options.rings.clamp(1, 3);
         let active = |v: u32| region.as_ref().is_none_or(|a| a[v as usize]);
+        let edge_ends: Vec<[u32; 2]> = (0..conn.edge_count() as u32)
+            .map(|e| conn.edge_vertices(e))
+            .collect();
+        let edge_lengths = edge_lengths(mesh);
         let clusters: Vec<Vec<u32>> = (0..mesh.vertex_count() as u32)
             .into_par_iter()
+            // Each job starts a builder with mesh-sized stamps: few, long jobs.
+            .with_min_len(1024)
             .map_init(
                 || {
                     let local = vec![u32::MAX; mesh.vertex_count()];
@@ -410,20 +440,13 @@ impl<'a> DirectionSolver<'a> {
                         return Vec::new();
                     }
                     builder.build(conn, v, rings, cluster);
-                    admissible_edges(mesh, v, cluster, local)
+                    admissible_edges(mesh, &edge_lengths, v, cluster, local)
                 },
             )
             .collect();
         let (stencil_offsets, stencil_edges) = csr(clusters.into_iter());
         let (dependent_offsets, dependents) =
             invert(&stencil_offsets, &stencil_edges, conn.edge_count());
-        let edge_ends: Vec<[u32; 2]> = (0..conn.edge_count() as u32)
-            .map(|e| conn.edge_vertices(e))
-            .collect();
-        let edge_lengths: Vec<EdgeLength> = edge_ends
-            .iter()
-            .map(|&[a, b]| EdgeLength::between(mesh.position(a), mesh.position(b)))
-            .collect();
         let longest_edge = edge_lengths.iter().map(|l| l.value).fold(0.0, f64::max);
         let gaps = (0..conn.edge_count() as u32)
             .into_par_iter()
@@ -706,10 +729,12 @@ mod tests {
             let mut builder = ClusterBuilder::new(conn);
             let mut cluster = RingCluster::default();
             let mut local = vec![u32::MAX; mesh.vertex_count()];
+            let lengths = edge_lengths(&mesh);
             for rings in 1..=3 {
                 for v in 0..mesh.vertex_count() as u32 {
                     builder.build(conn, v, rings, &mut cluster);
-                    let kept = admissible_edges(&mesh, v, &cluster, &mut local);
+
+                    let kept = admissible_edges(&mesh, &lengths, v, &cluster, &mut local);
                     let spokes = cluster
                         .edges
                         .iter()
