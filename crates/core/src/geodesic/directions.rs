@@ -55,8 +55,9 @@ pub struct DirectionOptions {
     /// propagated (default 6; 0 is the paper's start from the sources alone). Close to a
     /// point source the distance is a cone that linear interpolation resolves badly; starting
     /// exactly there removes the largest errors: measured on the 40k icosphere the max
-    /// relative error drops from 2.2% to 0.41% and the mean from 0.17% to 0.10%. Meshes the
-    /// exact method rejects (non-manifold) use the paper's start.
+    /// relative error drops from 2.2% to 0.41% and the mean from 0.17% to 0.10%. The exact
+    /// run covers only the part of the mesh around the sources; where the exact method
+    /// rejects that part (non-manifold edges), the paper's start is used.
     pub exact_start: f64,
 }
 
