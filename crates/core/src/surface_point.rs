@@ -35,6 +35,28 @@ impl SurfacePoint {
         }
     }
 
+    /// Barycentric coordinates of the point in face `f`, or `None` when it is not on `f`.
+    pub(crate) fn bary_in_face(self, mesh: &TriMesh, f: u32) -> Option<[f64; 3]> {
+        let corners = mesh.faces()[f as usize];
+        let corner = |v: u32| corners.iter().position(|&c| c == v);
+        let mut bary = [0.0; 3];
+        match self {
+            SurfacePoint::Vertex(v) => bary[corner(v)?] = 1.0,
+            SurfacePoint::Edge { edge, t } => {
+                let [a, b] = mesh.connectivity().edge_vertices(edge);
+                bary[corner(a)?] = 1.0 - t;
+                bary[corner(b)?] = t;
+            }
+            SurfacePoint::Face { face, bary: b } => {
+                if face != f {
+                    return None;
+                }
+                bary = b;
+            }
+        }
+        Some(bary)
+    }
+
     /// The same point in its simplest form: a face point with a (near-)zero barycentric
     /// coordinate becomes an edge point, and an edge point at an end becomes a vertex.
     /// Coordinates below `tol` count as zero.

@@ -259,28 +259,18 @@ fn point_in_part(
     face_index: &[u32],
 ) -> Option<SurfacePoint> {
     let kept = |i: u32| Some(i).filter(|&i| i != u32::MAX);
-    match p {
-        SurfacePoint::Vertex(v) => kept(vertex_index[v as usize]).map(SurfacePoint::Vertex),
-        SurfacePoint::Face { face, bary } => {
-            kept(face_index[face as usize]).map(|face| SurfacePoint::Face { face, bary })
+    let face = match p {
+        SurfacePoint::Vertex(v) => {
+            return kept(vertex_index[v as usize]).map(SurfacePoint::Vertex);
         }
-        SurfacePoint::Edge { edge, t } => {
+        SurfacePoint::Edge { edge, .. } => {
             let conn = mesh.connectivity();
-            let [a, b] = conn.edge_vertices(edge);
-            let face = conn.face(conn.edge_halfedge(edge));
-            let corners = mesh.faces()[face as usize];
-            let bary = corners.map(|c| {
-                if c == a {
-                    1.0 - t
-                } else if c == b {
-                    t
-                } else {
-                    0.0
-                }
-            });
-            kept(face_index[face as usize]).map(|face| SurfacePoint::Face { face, bary })
+            conn.face(conn.edge_halfedge(edge))
         }
-    }
+        SurfacePoint::Face { face, .. } => face,
+    };
+    let bary = p.bary_in_face(mesh, face)?;
+    kept(face_index[face as usize]).map(|face| SurfacePoint::Face { face, bary })
 }
 
 /// The distance from `s` to the segment `ab`, rounded down to `f32`.
@@ -305,8 +295,7 @@ struct EdgeLength {
 }
 
 impl EdgeLength {
-    fn between(a: Vec3, b: Vec3) -> Self {
-        let value = a.distance(b);
+    fn of(value: f64) -> Self {
         EdgeLength {
             value,
             inverse: 1.0 / value,
@@ -316,12 +305,8 @@ impl EdgeLength {
 
 /// The length of every edge of `mesh`.
 fn edge_lengths(mesh: &TriMesh) -> Vec<EdgeLength> {
-    let conn = mesh.connectivity();
-    (0..conn.edge_count() as u32)
-        .map(|e| {
-            let [a, b] = conn.edge_vertices(e);
-            EdgeLength::between(mesh.position(a), mesh.position(b))
-        })
+    (0..mesh.connectivity().edge_count() as u32)
+        .map(|e| EdgeLength::of(mesh.edge_length(e)))
         .collect()
 }
 
@@ -335,7 +320,7 @@ pub(crate) fn edge_minimum(
     db: f64,
     samples: Option<u32>,
 ) -> Option<(f64, f64)> {
-    minimum_on_edge(s, [a, b], EdgeLength::between(a, b), [da, db], samples)
+    minimum_on_edge(s, [a, b], EdgeLength::of(a.distance(b)), [da, db], samples)
 }
 
 /// [`edge_minimum`] with the edge's length known.
@@ -764,5 +749,38 @@ mod tests {
             }
         }
         assert!(folds > 0, "the fold leaves every direction admissible");
+    }
+
+    #[test]
+    fn the_exact_start_on_the_part_around_the_sources_equals_the_whole_mesh_run() {
+        let mesh = shapes::jittered_sphere(1.0, 4, 0.3, 9);
+        let solver = DirectionSolver::new(&mesh, DirectionOptions::default());
+        let edge = mesh.connectivity().edge_count() as u32 / 3;
+        for sources in [
+            vec![SurfacePoint::Vertex(5)],
+            vec![SurfacePoint::Edge { edge, t: 0.3 }],
+            vec![
+                SurfacePoint::Face {
+                    face: 100,
+                    bary: [0.2, 0.5, 0.3],
+                },
+                SurfacePoint::Vertex(2000),
+            ],
+        ] {
+            let start = solver.exact_start(&sources);
+            let whole = crate::geodesic::exact::ExactSolver::new(&mesh)
+                .unwrap()
+                .distances(&sources);
+            let radius = DirectionOptions::default().exact_start * mesh.mean_edge_length();
+            assert_eq!(start.len(), solver.near_sources(&sources, radius).len());
+            assert!(start.len() > 20 * sources.len(), "{}", start.len());
+            for (v, d) in start {
+                let exact = whole.get(v).unwrap();
+                assert!(
+                    (d - exact).abs() <= 1e-12 * exact,
+                    "vertex {v}: {d} vs {exact}"
+                );
+            }
+        }
     }
 }

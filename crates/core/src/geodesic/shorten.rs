@@ -106,31 +106,9 @@ fn without_repeats(points: &[SurfacePoint]) -> Vec<SurfacePoint> {
 // Step 1: the sleeve of faces.
 // ---------------------------------------------------------------------------------------
 
-/// Barycentric coordinates of `p` in face `f`, or `None` when `p` is not on `f`.
-fn bary_in_face(mesh: &TriMesh, p: SurfacePoint, f: u32) -> Option<[f64; 3]> {
-    let corners = mesh.faces()[f as usize];
-    let corner = |v: u32| corners.iter().position(|&c| c == v);
-    let mut bary = [0.0; 3];
-    match p {
-        SurfacePoint::Vertex(v) => bary[corner(v)?] = 1.0,
-        SurfacePoint::Edge { edge, t } => {
-            let [a, b] = mesh.connectivity().edge_vertices(edge);
-            bary[corner(a)?] = 1.0 - t;
-            bary[corner(b)?] = t;
-        }
-        SurfacePoint::Face { face, bary: b } => {
-            if face != f {
-                return None;
-            }
-            bary = b;
-        }
-    }
-    Some(bary)
-}
-
 /// True when `p` lies on face `f` (inside it or on its border).
 fn on_face(mesh: &TriMesh, p: SurfacePoint, f: u32) -> bool {
-    bary_in_face(mesh, p, f).is_some()
+    p.bary_in_face(mesh, f).is_some()
 }
 
 /// The one or two faces of edge `e`.
@@ -391,7 +369,7 @@ impl Sleeve {
 
     /// The unfolded position of `p` on sleeve face `j`.
     fn place(&self, mesh: &TriMesh, j: usize, p: SurfacePoint) -> Option<P2> {
-        let bary = bary_in_face(mesh, p, self.faces[j])?;
+        let bary = p.bary_in_face(mesh, self.faces[j])?;
         let c = self.corners[j];
         Some([0, 1].map(|x| (0..3).map(|i| bary[i] * c[i][x]).sum()))
     }
