@@ -564,7 +564,7 @@ impl<'a> DirectionSolver<'a> {
         near
     }
 
-    /// Vertices of faces closer than `radius` (in space) to a source.
+    /// Vertices that belong to a face and lie closer than `radius` (in space) to a source.
     fn vertices_within(&self, sources: &[SurfacePoint], radius: f64) -> Vec<u32> {
         let conn = self.mesh.connectivity();
         let points: Vec<Vec3> = sources.iter().map(|s| s.position(self.mesh)).collect();
@@ -591,9 +591,9 @@ impl<'a> DirectionSolver<'a> {
     /// every cluster edge is minimised for every dependent at the last pop of its later end,
     /// with both values final, or is proven unable to lower it, and no further sweep over the
     /// mesh is needed to reach the fixed point. Measured on the 40k icosphere (k = 2), this,
-    /// the gaps and leaving out the spokes ([`admissible_edges`]) take the solve from 197 to
-    /// 66 ms against minimising every edge at both pops and checking the fixed point
-    /// afterwards; the values are the same to the last bit.
+    /// the gaps, leaving out the spokes ([`admissible_edges`]) and the local exact start take
+    /// the solve from 197 to 66 ms against minimising every edge at both pops and checking
+    /// the fixed point afterwards; the values are the same to the last bit.
     fn propagate(&self, dist: &mut [f64], queue: &mut RadixQueue<(u32, f64)>, active: &[bool]) {
         let mut popped = vec![false; dist.len()];
         while let Some((_, (u, key))) = queue.pop() {
