@@ -141,6 +141,54 @@ fn the_label_setting_result_is_the_fixed_point_of_the_papers_iteration() {
 }
 
 #[test]
+fn a_solve_restricted_to_a_region_is_the_fixed_point_there() {
+    // Edges leaving the region are never completed: their dependents get the inner end.
+    let mesh = shapes::perturbed_plane_grid(40, 40, 1.0, 1.0, 0.3, 1);
+    let centre = mesh.position(3);
+    let region: Vec<bool> = mesh
+        .positions()
+        .iter()
+        .map(|p| p.distance(centre) < 0.6)
+        .collect();
+    for rings in 1..=3 {
+        let options = DirectionOptions {
+            rings,
+            ..Default::default()
+        };
+        let solver = DirectionSolver::in_region(&mesh, options, region.clone());
+        let src = [SurfacePoint::Vertex(3)];
+        let d = solver.distances(&src);
+        let residual = solver.fixed_point_residual(&src, &d);
+        assert!(residual <= 1e-12, "rings {rings}: residual {residual}");
+        for (v, &inside) in region.iter().enumerate() {
+            assert_eq!(
+                d.get(v as u32).is_some(),
+                inside,
+                "rings {rings}: vertex {v}"
+            );
+        }
+    }
+    // A region of two vertices two edges apart: the only direction from one to the other is
+    // the straight one, ending at the end of an edge whose other end is outside (no exact
+    // start, which would give it too).
+    let conn = mesh.connectivity();
+    let (u, v) = (3 + 41 * 5, 5 + 41 * 5);
+    assert!(!conn.neighbors(u).any(|w| w == v));
+    let pair: Vec<bool> = (0..mesh.vertex_count() as u32)
+        .map(|w| w == u || w == v)
+        .collect();
+    let options = DirectionOptions {
+        rings: 2,
+        exact_start: 0.0,
+        ..Default::default()
+    };
+    let solver = DirectionSolver::in_region(&mesh, options, pair);
+    let d = solver.distances(&[SurfacePoint::Vertex(u)]);
+    let straight = mesh.position(u).distance(mesh.position(v));
+    assert!((d.get(v).unwrap() - straight).abs() < 1e-12 * straight);
+}
+
+#[test]
 fn sampled_directions_approach_the_continuous_limit_from_above() {
     // Fewer directions can only give larger minima: the fields are ordered pointwise, and
     // more samples come closer to the continuous limit.

@@ -560,7 +560,7 @@ impl<'a> DirectionSolver<'a> {
             return Vec::new();
         }
         let mut near = self.vertices_within(sources, radius);
-        near.retain(|&v| self.region.as_ref().is_none_or(|a| a[v as usize]));
+        near.retain(|&v| self.is_in_region(v));
         near
     }
 
@@ -582,18 +582,22 @@ impl<'a> DirectionSolver<'a> {
     /// edge at the popped vertex, re-inserting a vertex whenever its value drops, until the
     /// queue is empty; the result is the fixed point of the paper's iteration.
     ///
-    /// An edge is minimised over only once both of its ends have been popped; until then the
-    /// popped end `u` offers its own value, `d(u) + |v − u|` (the edge's end point, and all
-    /// of the edge when the other end is never reached). An edge's candidate for `v` is at
-    /// least its smaller end value plus the distance from `v` to the edge (the stored gap),
-    /// so where that bound is not below `d(v)` the edge is skipped: it cannot lower `v` now,
-    /// nor later, since values only drop (this is Dijkstra's shortcut where it is safe). So
-    /// every cluster edge is minimised for every dependent at the last pop of its later end,
-    /// with both values final, or is proven unable to lower it, and no further sweep over the
-    /// mesh is needed to reach the fixed point. Measured on the 40k icosphere (k = 2), this,
-    /// the gaps, leaving out the spokes ([`admissible_edges`]) and the local exact start take
-    /// the solve from 197 to 66 ms against minimising every edge at both pops and checking
-    /// the fixed point afterwards; the values are the same to the last bit.
+    /// An edge is minimised over only once both of its ends have been popped; until then its
+    /// dependents wait, and the popped end `u` only offers the other end `w` its value along
+    /// the edge, `d(u) + |w − u|` (Dijkstra's step: the end of the spoke, which the rim edges
+    /// of `w`'s cluster at `u` also offer, so it is one of the paper's candidates; it gives
+    /// every vertex next to the front a key). An edge whose other end lies outside the region
+    /// is never completed: its minimum is its end `u`, offered to its dependents at once as
+    /// `d(u) + |v − u|`. An edge's candidate for `v` is at least its smaller end value plus the
+    /// distance from `v` to the edge (the stored gap), so where that bound is not below `d(v)`
+    /// the edge is skipped: it cannot lower `v` now, nor later, since values only drop (this is
+    /// Dijkstra's shortcut where it is safe). So every cluster edge is minimised for every
+    /// dependent at the last pop of its later end, with both values final, or is proven unable
+    /// to lower it, and no further sweep over the mesh is needed to reach the fixed point.
+    /// Measured on the 40k icosphere (k = 2), this, the gaps, leaving out the spokes
+    /// ([`admissible_edges`]) and the local exact start take the solve from 197 to about
+    /// 45 ms against minimising every edge at both pops and checking the fixed point
+    /// afterwards; the values are the same to the last bit.
     fn propagate(&self, dist: &mut [f64], queue: &mut RadixQueue<(u32, f64)>, active: &[bool]) {
         let mut popped = vec![false; dist.len()];
         while let Some((_, (u, key))) = queue.pop() {
@@ -605,6 +609,16 @@ impl<'a> DirectionSolver<'a> {
                 let [a, b] = self.edge_ends[e as usize];
                 let w = if a == u { b } else { a };
                 let both = popped[w as usize];
+                if !both && self.is_in_region(w) {
+                    if active[w as usize] {
+                        let candidate = key + self.edge_lengths[e as usize].value;
+                        if candidate < dist[w as usize] {
+                            dist[w as usize] = candidate;
+                            queue.push(candidate, (w, candidate));
+                        }
+                    }
+                    continue;
+                }
                 let entries = range(&self.dependent_offsets, e);
                 for (&v, &gap) in self.dependents[entries.clone()]
                     .iter()
@@ -630,6 +644,11 @@ impl<'a> DirectionSolver<'a> {
                 }
             }
         }
+    }
+
+    /// Whether `v` belongs to the solver's region (every vertex without one).
+    fn is_in_region(&self, v: u32) -> bool {
+        self.region.as_ref().is_none_or(|a| a[v as usize])
     }
 
     /// The paper's update at `v`: the minimum over all edges of its cluster.
