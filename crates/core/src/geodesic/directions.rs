@@ -81,6 +81,8 @@ pub struct DirectionSolver<'a> {
     edge_ends: Vec<[u32; 2]>,
     edge_lengths: Vec<EdgeLength>,
     longest_edge: f64,
+    /// The mesh's mean edge length, the unit of [`DirectionOptions::exact_start`].
+    mean_edge: f64,
     /// For each vertex, the edges of its ring cluster (CSR).
     stencil_offsets: Vec<u32>,
     stencil_edges: Vec<u32>,
@@ -456,6 +458,7 @@ impl<'a> DirectionSolver<'a> {
             edge_ends,
             edge_lengths,
             longest_edge,
+            mean_edge: mesh.mean_edge_length(),
             stencil_offsets,
             stencil_edges,
             dependent_offsets,
@@ -535,7 +538,7 @@ impl<'a> DirectionSolver<'a> {
     /// vertices is found within `L` (across a fold or a slit the way can be much longer than
     /// the chord; a vertex on another piece of the mesh takes the whole mesh).
     fn exact_start(&self, sources: &[SurfacePoint]) -> Vec<(u32, f64)> {
-        let radius = self.options.exact_start * self.mesh.mean_edge_length();
+        let radius = self.options.exact_start * self.mean_edge;
         let near = self.near_sources(sources, radius);
         if near.is_empty() {
             return Vec::new();
