@@ -135,11 +135,48 @@ impl SurfaceIndex {
     /// assert_eq!(hit.distance, 0.5);
     /// ```
     pub fn closest_point(&self, mesh: &TriMesh, p: Vec3) -> Option<ClosestPoint> {
+        self.closest_point_below(mesh, p, f64::INFINITY)
+    }
+
+    /// [`closest_point`](Self::closest_point) where the surface comes within `max_distance`
+    /// of `p`, else `None`: the same point, found without searching the parts of the mesh
+    /// beyond (much faster for points far off the surface, as mirror images often are).
+    ///
+    /// # Example
+    /// ```
+    /// use trimetric::{shapes, spatial::SurfaceIndex, Vec3};
+    /// let mesh = shapes::icosphere(1.0, 3);
+    /// let index = SurfaceIndex::new(&mesh);
+    /// let p = Vec3::new(0.0, 0.0, 5.0);
+    /// assert!(index.closest_point_within(&mesh, p, 3.0).is_none());
+    /// let hit = index.closest_point_within(&mesh, p, 4.5).unwrap();
+    /// assert_eq!(Some(hit), index.closest_point(&mesh, p));
+    /// ```
+    pub fn closest_point_within(
+        &self,
+        mesh: &TriMesh,
+        p: Vec3,
+        max_distance: f64,
+    ) -> Option<ClosestPoint> {
+        // The squared bound with a margin, so that rounding never drops a point at the limit;
+        // the exact test is on the distance itself.
+        let bound = max_distance * (1.0 + 1e-9);
+        self.closest_point_below(mesh, p, bound * bound)
+            .filter(|hit| hit.distance <= max_distance)
+    }
+
+    /// The closest point among faces closer than `sqrt(bound_squared)`.
+    fn closest_point_below(
+        &self,
+        mesh: &TriMesh,
+        p: Vec3,
+        bound_squared: f64,
+    ) -> Option<ClosestPoint> {
         if !p.is_finite() {
             return None;
         }
         self.faces
-            .nearest(p, |f| {
+            .nearest(p, bound_squared, |f| {
                 let corners = mesh.triangle(f);
                 let bary = closest_on_triangle(p, corners);
                 let point = corners[0] * bary[0] + corners[1] * bary[1] + corners[2] * bary[2];
@@ -172,7 +209,9 @@ impl SurfaceIndex {
             return None;
         }
         self.vertices
-            .nearest(p, |v| ((mesh.position(v) - p).norm_squared(), v))
+            .nearest(p, f64::INFINITY, |v| {
+                ((mesh.position(v) - p).norm_squared(), v)
+            })
             .map(|(_, v)| v)
     }
 }
@@ -208,15 +247,17 @@ impl Bvh {
     }
 
     /// The item minimising `distance_squared`, which must return the squared distance from
-    /// the query point `p` to the item (never less than to its box) and a payload.
+    /// the query point `p` to the item (never less than to its box) and a payload, among the
+    /// items closer than `bound` (squared); boxes beyond it are never opened.
     fn nearest<T>(
         &self,
         p: Vec3,
+        bound: f64,
         mut distance_squared: impl FnMut(u32) -> (f64, T),
     ) -> Option<(f64, T)> {
         let root = self.nodes.first()?;
         let mut best: Option<(f64, T)> = None;
-        let mut best_d2 = f64::INFINITY;
+        let mut best_d2 = bound;
         let mut stack = [(0u32, 0.0f64); STACK_SIZE];
         stack[0] = (0, root.bounds.distance_squared(p));
         let mut len = 1;
@@ -443,6 +484,11 @@ mod tests {
                 (hit.distance - exact).abs() <= 1e-14 * exact.max(1.0),
                 "{p:?}: {hit:?}"
             );
+            // Bounded queries: the same hit where the surface is near enough, else none.
+            for max in [0.5 * exact, exact, 1.5 * exact] {
+                let bounded = index.closest_point_within(mesh, p, max);
+                assert_eq!(bounded, (hit.distance <= max).then_some(hit), "{p:?} within {max}");
+            }
             let v = index.nearest_vertex(mesh, p).unwrap();
             let vertex_distance = mesh.position(v).distance(p);
             assert_eq!(vertex_distance, brute_force_vertex_distance(mesh, p));

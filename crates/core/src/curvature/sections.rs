@@ -404,15 +404,18 @@ fn estimate_vertex(
         1 + usize::from(recipe.refine_normal)
     };
     let mut pass = 0;
+    // Passes in the same frame cut the same points: only the chord correction changes.
+    let mut sampled = false;
     while pass < passes {
         let correction = if pass > 0 && recipe.chord_correction {
             form
         } else {
             None
         };
-        if sample_sections(mesh, v, &frame, reach, s) {
+        if !sampled && sample_sections(mesh, v, &frame, reach, s) {
             flags.insert(Flags::TRUNCATED);
         }
+        sampled = true;
         let spread = fit_sections(recipe, s, correction);
         if spread >= recipe.second_pass_below {
             passes = 1;
@@ -430,6 +433,7 @@ fn estimate_vertex(
         if pass == 0 && passes > 1 && recipe.refine_normal {
             // Once: a second tilt changed nothing measurable.
             frame = frame.tilted(fit.gradient);
+            sampled = false;
         }
         pass += 1;
     }

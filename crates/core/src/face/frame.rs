@@ -209,9 +209,9 @@ fn mirror_pairs(
     let mut pairs: Vec<Pair> = samples
         .par_iter()
         .filter_map(|&q| {
-            let hit = index.closest_point(mesh, plane.reflect(q))?;
+            let hit = index.closest_point_within(mesh, plane.reflect(q), options.max_distance)?;
             let normal = mesh.face_normal(hit.face)?;
-            (hit.distance <= options.max_distance).then_some(Pair {
+            Some(Pair {
                 sample: q,
                 matched: hit.point,
                 normal,

@@ -374,7 +374,7 @@ pub fn asymmetry_map(
                 return f64::NAN;
             }
             let m = plane.reflect(mesh.position(v));
-            let Some(hit) = index.closest_point(mesh, m) else {
+            let Some(hit) = index.closest_point_within(mesh, m, cutoff) else {
                 return f64::NAN;
             };
             let on_boundary = match hit.surface_point(mesh, measure::SNAP_TOLERANCE) {
@@ -382,7 +382,7 @@ pub fn asymmetry_map(
                 crate::SurfacePoint::Edge { edge, .. } => conn.is_boundary_edge(edge),
                 crate::SurfacePoint::Face { .. } => false,
             };
-            if hit.distance > cutoff || on_boundary {
+            if on_boundary {
                 return f64::NAN;
             }
             let n = normals[hit.face as usize];
