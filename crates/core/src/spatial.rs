@@ -487,7 +487,11 @@ mod tests {
             // Bounded queries: the same hit where the surface is near enough, else none.
             for max in [0.5 * exact, exact, 1.5 * exact] {
                 let bounded = index.closest_point_within(mesh, p, max);
-                assert_eq!(bounded, (hit.distance <= max).then_some(hit), "{p:?} within {max}");
+                assert_eq!(
+                    bounded,
+                    (hit.distance <= max).then_some(hit),
+                    "{p:?} within {max}"
+                );
             }
             let v = index.nearest_vertex(mesh, p).unwrap();
             let vertex_distance = mesh.position(v).distance(p);

@@ -37,7 +37,7 @@ use crate::geodesic::edge::seed_vertices;
 use crate::geodesic::queue::RadixQueue;
 use crate::geodesic::{DistanceField, SurfacePath};
 use crate::math::Vec3;
-use crate::mesh::{ClusterBuilder, Connectivity, RingCluster, TriMesh};
+use crate::mesh::{ClusterBuilder, Connectivity, Part, RingCluster, TriMesh};
 use crate::surface_point::SurfacePoint;
 
 /// Options of the direction method. The defaults are the paper's recommended setting with
@@ -219,60 +219,32 @@ fn exact_on_part(
     sources: &[SurfacePoint],
     targets: &[u32],
 ) -> Vec<(u32, f64)> {
-    let Ok((sub, vertices, faces)) = mesh.submesh_with_faces(part) else {
+    let Ok(part) = Part::new(mesh, part) else {
         return Vec::new();
     };
-    let mut vertex_index = vec![u32::MAX; mesh.vertex_count()];
-    for (k, &v) in vertices.iter().enumerate() {
-        vertex_index[v as usize] = k as u32;
-    }
-    let mut face_index = vec![u32::MAX; mesh.face_count()];
-    for (k, &f) in faces.iter().enumerate() {
-        face_index[f as usize] = k as u32;
-    }
     let Some(local_sources) = sources
         .iter()
-        .map(|&s| point_in_part(mesh, s, &vertex_index, &face_index))
+        .map(|&s| part.point_in_part(mesh, s))
         .collect::<Option<Vec<SurfacePoint>>>()
     else {
         return Vec::new();
     };
-    let local = |v: u32| Some(vertex_index[v as usize]).filter(|&k| k != u32::MAX);
     let local_targets: Vec<SurfacePoint> = targets
         .iter()
-        .filter_map(|&v| local(v).map(SurfacePoint::Vertex))
+        .filter_map(|&v| part.vertex_in_part(v).map(SurfacePoint::Vertex))
         .collect();
-    let Ok(mut exact) = crate::geodesic::exact::ExactSolver::new(&sub) else {
+    let Ok(mut exact) = crate::geodesic::exact::ExactSolver::new(part.mesh()) else {
         return Vec::new();
     };
     let (field, _) = exact.distances_until(&local_sources, &local_targets);
     targets
         .iter()
-        .filter_map(|&v| local(v).and_then(|k| field.get(k)).map(|d| (v, d)))
+        .filter_map(|&v| {
+            part.vertex_in_part(v)
+                .and_then(|k| field.get(k))
+                .map(|d| (v, d))
+        })
         .collect()
-}
-
-/// `p` in the numbering of a part of `mesh` (`None` if its face is not in the part): an
-/// edge point becomes a point of the edge's first face.
-fn point_in_part(
-    mesh: &TriMesh,
-    p: SurfacePoint,
-    vertex_index: &[u32],
-    face_index: &[u32],
-) -> Option<SurfacePoint> {
-    let kept = |i: u32| Some(i).filter(|&i| i != u32::MAX);
-    let face = match p {
-        SurfacePoint::Vertex(v) => {
-            return kept(vertex_index[v as usize]).map(SurfacePoint::Vertex);
-        }
-        SurfacePoint::Edge { edge, .. } => {
-            let conn = mesh.connectivity();
-            conn.face(conn.edge_halfedge(edge))
-        }
-        SurfacePoint::Face { face, .. } => face,
-    };
-    let bary = p.bary_in_face(mesh, face)?;
-    kept(face_index[face as usize]).map(|face| SurfacePoint::Face { face, bary })
 }
 
 /// The distance from `s` to the segment `ab`, rounded down to `f32`.

@@ -87,7 +87,7 @@ use crate::error::Result;
 use crate::geodesic::edge::EdgeGraph;
 use crate::geodesic::region::Region;
 use crate::geodesic::{DistanceField, SurfacePath};
-use crate::mesh::TriMesh;
+use crate::mesh::{Part, TriMesh};
 use crate::surface_point::SurfacePoint;
 
 use propagate::{Run, Scope};
@@ -211,12 +211,28 @@ impl<'a> ExactSolver<'a> {
         sources: &[SurfacePoint],
         targets: &[SurfacePoint],
     ) -> (DistanceField, f64) {
-        let scope = Scope::Within(self.region_between(sources, targets));
-        let final_up_to = self.run.solve(&self.surface, sources, targets, scope);
-        let distances = self.run.proven_distances(&self.surface, final_up_to);
+        let region = self.region_between(sources, targets);
+        let (field, touched) = self.distances_within(sources, targets, region);
         let vertices = self.surface.mesh.vertex_count().max(1);
-        let touched = self.run.touched_vertex_count() as f64 / vertices as f64;
-        (DistanceField::new(distances), touched)
+        (field, touched as f64 / vertices as f64)
+    }
+
+    /// [`Self::distances_until`] with the region given; returns the number of vertices
+    /// reached.
+    fn distances_within(
+        &mut self,
+        sources: &[SurfacePoint],
+        targets: &[SurfacePoint],
+        region: Region,
+    ) -> (DistanceField, usize) {
+        let final_up_to = self
+            .run
+            .solve(&self.surface, sources, targets, Scope::Within(region));
+        let distances = self.run.proven_distances(&self.surface, final_up_to);
+        (
+            DistanceField::new(distances),
+            self.run.touched_vertex_count(),
+        )
     }
 
     /// Where shortest paths from `sources` to `targets` can run, bounded by the longest
@@ -269,6 +285,130 @@ impl<'a> ExactSolver<'a> {
             "the last run (vertex_distances) kept no windows: run distances first"
         );
     }
+}
+
+/// What [`point_to_point`] finds.
+#[derive(Clone, Debug)]
+pub struct PointToPoint {
+    /// Exact distances at the vertices where they are proven (as
+    /// [`ExactSolver::distances_until`]); the others are unreachable.
+    pub field: DistanceField,
+    /// The exact distance at each target (`None`: no source reaches it).
+    pub distances: Vec<Option<f64>>,
+    /// The shortest path from each target back to its nearest source (as
+    /// [`ExactSolver::path`]).
+    pub paths: Vec<Option<SurfacePath>>,
+    /// The fraction of the mesh's vertices the run reached.
+    pub touched_fraction: f64,
+}
+
+/// Exact distances and shortest paths from `sources` to `targets`, computed on the part of
+/// the mesh where a shortest path can run: the faces within reach of the points `p` with
+/// `|p − s| + |p − t| ≤ U` (see [`ExactSolver::distances_until`]). Setting up the exact
+/// method costs time in proportion to the mesh it runs on, so on a large mesh this is much
+/// faster than [`ExactSolver::new`] followed by [`ExactSolver::distances_until`], with the
+/// same result (up to rounding): every shortest path to a target lies in the part. Where
+/// the part would be most of the mesh, or a target cannot be reached, it runs on the whole
+/// mesh.
+///
+/// # Errors
+/// As [`ExactSolver::new`], for the part of the mesh it runs on.
+///
+/// # Example
+/// ```
+/// use trimetric::{geodesic::exact::point_to_point, shapes, SurfacePoint};
+/// let mesh = shapes::plane_grid(60, 60, 1.0, 1.0);
+/// let found = point_to_point(&mesh, &[SurfacePoint::Vertex(1830)], &[SurfacePoint::Vertex(1834)])?;
+/// assert!((found.distances[0].unwrap() - 4.0 / 60.0).abs() < 1e-12);
+/// assert!(found.touched_fraction < 0.05);
+/// let path = found.paths[0].as_ref().unwrap();
+/// assert_eq!(path.points.last(), Some(&SurfacePoint::Vertex(1830)));
+/// # Ok::<(), trimetric::Error>(())
+/// ```
+pub fn point_to_point(
+    mesh: &TriMesh,
+    sources: &[SurfacePoint],
+    targets: &[SurfacePoint],
+) -> Result<PointToPoint> {
+    let graph = EdgeGraph::new(mesh);
+    let region = Region::between(mesh, &graph, sources, targets);
+    let part = part_within(mesh, &region);
+    let local = |part: &Part, points: &[SurfacePoint]| {
+        points
+            .iter()
+            .map(|&p| part.point_in_part(mesh, p))
+            .collect::<Option<Vec<_>>>()
+    };
+    let on_part = part.and_then(|part| {
+        let s = local(&part, sources)?;
+        let t = local(&part, targets)?;
+        Some((part, s, t))
+    });
+    let Some((part, local_sources, local_targets)) = on_part else {
+        let mut solver = ExactSolver::new(mesh)?;
+        let (field, touched) = solver.distances_within(sources, targets, region);
+        return Ok(PointToPoint {
+            field,
+            distances: targets.iter().map(|&t| solver.distance_at(t)).collect(),
+            paths: targets.iter().map(|&t| solver.path(t)).collect(),
+            touched_fraction: touched as f64 / mesh.vertex_count().max(1) as f64,
+        });
+    };
+    let mut solver = ExactSolver::new(part.mesh())?;
+    let (local_field, touched) = solver.distances_within(&local_sources, &local_targets, region);
+    let mut field = vec![f64::INFINITY; mesh.vertex_count()];
+    for (k, &v) in part.whole_vertices().iter().enumerate() {
+        field[v as usize] = local_field.get(k as u32).unwrap_or(f64::INFINITY);
+    }
+    // The path's ends as the caller gave them, the rest mapped back.
+    let to_whole = |target: SurfacePoint, path: SurfacePath| {
+        let mut points: Vec<SurfacePoint> = path
+            .points
+            .iter()
+            .map(|&p| part.point_in_whole(mesh, p))
+            .collect();
+        if let Some(first) = points.first_mut() {
+            *first = target;
+        }
+        let source = path
+            .points
+            .last()
+            .and_then(|end| local_sources.iter().position(|s| s == end));
+        if let (Some(i), Some(last)) = (source, points.last_mut()) {
+            *last = sources[i];
+        }
+        SurfacePath { points }
+    };
+    Ok(PointToPoint {
+        field: DistanceField::new(field),
+        distances: local_targets
+            .iter()
+            .map(|&t| solver.distance_at(t))
+            .collect(),
+        paths: targets
+            .iter()
+            .zip(&local_targets)
+            .map(|(&t, &local)| solver.path(local).map(|path| to_whole(t, path)))
+            .collect(),
+        touched_fraction: touched as f64 / mesh.vertex_count().max(1) as f64,
+    })
+}
+
+/// The part of `mesh` holding every face that comes within `region`, or `None` when that is
+/// most of the mesh (running on the whole mesh is then cheaper than copying it).
+fn part_within(mesh: &TriMesh, region: &Region) -> Option<Part> {
+    let conn = mesh.connectivity();
+    let longest = (0..conn.edge_count() as u32)
+        .map(|e| mesh.edge_length(e))
+        .fold(0.0, f64::max);
+    // A face that meets the region has its corners within one edge length of a point of it.
+    let near: Vec<u32> = (0..mesh.vertex_count() as u32)
+        .filter(|&v| !conn.is_unused_vertex(v) && region.within(mesh.position(v), 2.0 * longest))
+        .collect();
+    if 2 * near.len() > mesh.vertex_count() {
+        return None;
+    }
+    Part::new(mesh, &near).ok()
 }
 
 /// The exact distance field from `sources` on `mesh` in one call (see [`ExactSolver`]).

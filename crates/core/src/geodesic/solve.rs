@@ -3,7 +3,7 @@
 use crate::error::Result;
 use crate::geodesic::directions::{DirectionOptions, DirectionSolver};
 use crate::geodesic::edge::{self, EdgeGraph};
-use crate::geodesic::exact::ExactSolver;
+use crate::geodesic::exact::{self, ExactSolver};
 use crate::geodesic::heat::{HeatOptions, HeatSolver};
 use crate::geodesic::refine::SteinerGraph;
 use crate::geodesic::region::Region;
@@ -285,19 +285,14 @@ fn exact_geodesics(
     sources: &[SurfacePoint],
     targets: &[SurfacePoint],
 ) -> Result<Geodesics> {
-    let mut solver = ExactSolver::new(mesh)?;
-    let (field, touched) = if targets.is_empty() {
-        (solver.vertex_distances(sources), None)
-    } else {
-        let (field, fraction) = solver.distances_until(sources, targets);
-        (field, Some(fraction))
-    };
-    let paths = targets.iter().map(|&t| solver.path(t)).collect();
-    let mut g = finish(mesh, field, paths, sources, targets);
-    g.target_distances = targets.iter().map(|&t| solver.distance_at(t)).collect();
-    if let Some(f) = touched {
-        g.touched_fraction = f;
+    if targets.is_empty() {
+        let field = ExactSolver::new(mesh)?.vertex_distances(sources);
+        return Ok(finish(mesh, field, Vec::new(), sources, targets));
     }
+    let found = exact::point_to_point(mesh, sources, targets)?;
+    let mut g = finish(mesh, found.field, found.paths, sources, targets);
+    g.target_distances = found.distances;
+    g.touched_fraction = found.touched_fraction;
     Ok(g)
 }
 

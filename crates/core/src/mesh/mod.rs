@@ -5,11 +5,13 @@
 //! in [`crate::geometry`].
 
 mod connectivity;
+mod part;
 mod ring;
 mod topology;
 mod trimesh;
 
 pub use connectivity::{Connectivity, INVALID};
+pub use part::Part;
 pub use ring::{ClusterBuilder, RingCluster};
 pub use topology::Components;
 pub use trimesh::TriMesh;

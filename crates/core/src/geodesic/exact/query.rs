@@ -100,7 +100,7 @@ impl Run {
     pub fn distance_at(&self, s: &Surface, p: SurfacePoint) -> Option<f64> {
         let d = match p {
             SurfacePoint::Vertex(v) => self.distance[v as usize],
-            _ => self.arrival(s, cursor_at(p))?.distance,
+            _ => self.arrival(s, cursor_at(s, p))?.distance,
         };
         d.is_finite().then_some(d)
     }
@@ -108,7 +108,7 @@ impl Run {
     /// The geodesic from `target` back to its nearest source.
     pub fn path(&self, s: &Surface, target: SurfacePoint) -> Option<SurfacePath> {
         let mut points = vec![target];
-        let mut cursor = cursor_at(target);
+        let mut cursor = cursor_at(s, target);
         // Each step crosses a face or reaches a vertex, and a geodesic crosses a face at most
         // once per unfolding: this bound is never reached by a well-formed walk.
         let max_steps = 4 * (s.mesh.face_count() + s.mesh.vertex_count()) + 8;
@@ -248,9 +248,11 @@ fn halfedge_bary(h: u32, t: f64) -> [f64; 3] {
     bary
 }
 
-/// The walk's cursor at a surface point given by the caller.
-fn cursor_at(p: SurfacePoint) -> Cursor {
-    match p {
+/// The walk's cursor at a surface point given by the caller. A face point on a side or at a
+/// corner starts as that edge or vertex point, so that every face it lies on is searched
+/// (a face alone covers only the point's arrivals from inside it).
+fn cursor_at(s: &Surface, p: SurfacePoint) -> Cursor {
+    match p.simplified(s.mesh, 0.0) {
         SurfacePoint::Vertex(v) => Cursor::Vertex(v),
         SurfacePoint::Edge { edge, t } => Cursor::Edge {
             edge,

@@ -554,6 +554,34 @@ fn distance_at_interior_points_is_exact_not_interpolated() {
 }
 
 #[test]
+fn a_face_point_on_a_side_gets_the_distance_of_the_edge_point() {
+    // Given as a point of either face of its edge, also of the face away from the source,
+    // which the shortest path does not cross.
+    let mesh = shapes::perturbed_plane_grid(10, 10, 1.0, 1.0, 0.3, 8);
+    let conn = mesh.connectivity();
+    let source = SurfacePoint::Vertex(45);
+    let mut solver = ExactSolver::new(&mesh).unwrap();
+    solver.distances(&[source]);
+    let s = source.position(&mesh);
+    for edge in (0..conn.edge_count() as u32).step_by(5) {
+        let e = SurfacePoint::Edge { edge, t: 0.3 };
+        let h = conn.edge_halfedge(edge);
+        for face in std::iter::once(h).chain(conn.twin(h)).map(|h| conn.face(h)) {
+            let bary = e.bary_in_face(&mesh, face).unwrap();
+            let p = SurfacePoint::Face { face, bary };
+            let want = e.position(&mesh).distance(s);
+            let d = solver.distance_at(p).unwrap();
+            assert!(
+                (d - want).abs() < 1e-12,
+                "edge {edge} face {face}: {d} {want}"
+            );
+            let path = solver.path(p).unwrap();
+            assert!((path.length(&mesh) - want).abs() < 1e-12);
+        }
+    }
+}
+
+#[test]
 fn stopping_at_the_targets_gives_their_final_distances() {
     let mesh = shapes::jittered_sphere(1.0, 4, 0.2, 9);
     let mut solver = ExactSolver::new(&mesh).unwrap();
@@ -608,8 +636,27 @@ fn point_to_point_against_full(
         let path = solver.path(t).unwrap();
         assert!((path.length(mesh) - want).abs() <= 1e-9 * want.max(1.0));
     }
+    // The same query on the part of the mesh where the paths can run.
+    let found = point_to_point(mesh, sources, targets).unwrap();
+    for (k, &t) in targets.iter().enumerate() {
+        let want = solver.distance_at(t).unwrap();
+        let got = found.distances[k].unwrap();
+        assert!(
+            (got - want).abs() <= 1e-12 * want.max(1.0),
+            "part {t:?}: {got} {want}"
+        );
+        let path = found.paths[k].as_ref().unwrap();
+        let source = *solver.path(t).unwrap().points.last().unwrap();
+        check_path(mesh, path, t, source);
+        assert!((path.length(mesh) - want).abs() <= 1e-9 * want.max(1.0));
+    }
+    assert!(
+        found.touched_fraction <= 1.01 * touched,
+        "{} {touched}",
+        found.touched_fraction
+    );
     for v in 0..mesh.vertex_count() as u32 {
-        if let Some(d) = field.get(v) {
+        for d in [field.get(v), found.field.get(v)].into_iter().flatten() {
             let want = full.get(v).unwrap();
             assert!(
                 (d - want).abs() <= 1e-12 * want.max(1.0),
