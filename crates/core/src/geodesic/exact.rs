@@ -332,27 +332,19 @@ pub fn point_to_point(
 ) -> Result<PointToPoint> {
     let graph = EdgeGraph::new(mesh);
     let region = Region::between(mesh, &graph, sources, targets);
-    let part = part_within(mesh, &region);
     let local = |part: &Part, points: &[SurfacePoint]| {
         points
             .iter()
             .map(|&p| part.point_in_part(mesh, p))
             .collect::<Option<Vec<_>>>()
     };
-    let on_part = part.and_then(|part| {
-        let s = local(&part, sources)?;
-        let t = local(&part, targets)?;
-        Some((part, s, t))
+    let on_part = part_within(mesh, &region).and_then(|part| {
+        let local_sources = local(&part, sources)?;
+        let local_targets = local(&part, targets)?;
+        Some((part, local_sources, local_targets))
     });
     let Some((part, local_sources, local_targets)) = on_part else {
-        let mut solver = ExactSolver::new(mesh)?;
-        let (field, touched) = solver.distances_within(sources, targets, region);
-        return Ok(PointToPoint {
-            field,
-            distances: targets.iter().map(|&t| solver.distance_at(t)).collect(),
-            paths: targets.iter().map(|&t| solver.path(t)).collect(),
-            touched_fraction: touched as f64 / mesh.vertex_count().max(1) as f64,
-        });
+        return point_to_point_on_whole_mesh(mesh, sources, targets, region);
     };
     let mut solver = ExactSolver::new(part.mesh())?;
     let (local_field, touched) = solver.distances_within(&local_sources, &local_targets, region);
@@ -360,38 +352,68 @@ pub fn point_to_point(
     for (k, &v) in part.whole_vertices().iter().enumerate() {
         field[v as usize] = local_field.get(k as u32).unwrap_or(f64::INFINITY);
     }
-    // The path's ends as the caller gave them, the rest mapped back.
-    let to_whole = |target: SurfacePoint, path: SurfacePath| {
-        let mut points: Vec<SurfacePoint> = path
-            .points
-            .iter()
-            .map(|&p| part.point_in_whole(mesh, p))
-            .collect();
-        if let Some(first) = points.first_mut() {
-            *first = target;
-        }
-        let source = path
-            .points
-            .last()
-            .and_then(|end| local_sources.iter().position(|s| s == end));
-        if let (Some(i), Some(last)) = (source, points.last_mut()) {
-            *last = sources[i];
-        }
-        SurfacePath { points }
-    };
+    let paths = targets
+        .iter()
+        .zip(&local_targets)
+        .map(|(&t, &local)| {
+            let path = solver.path(local)?;
+            Some(path_in_whole(mesh, &part, path, t, sources, &local_sources))
+        })
+        .collect();
     Ok(PointToPoint {
         field: DistanceField::new(field),
         distances: local_targets
             .iter()
             .map(|&t| solver.distance_at(t))
             .collect(),
-        paths: targets
-            .iter()
-            .zip(&local_targets)
-            .map(|(&t, &local)| solver.path(local).map(|path| to_whole(t, path)))
-            .collect(),
+        paths,
         touched_fraction: touched as f64 / mesh.vertex_count().max(1) as f64,
     })
+}
+
+/// [`point_to_point`] where no part is worth cutting out.
+fn point_to_point_on_whole_mesh(
+    mesh: &TriMesh,
+    sources: &[SurfacePoint],
+    targets: &[SurfacePoint],
+    region: Region,
+) -> Result<PointToPoint> {
+    let mut solver = ExactSolver::new(mesh)?;
+    let (field, touched) = solver.distances_within(sources, targets, region);
+    Ok(PointToPoint {
+        field,
+        distances: targets.iter().map(|&t| solver.distance_at(t)).collect(),
+        paths: targets.iter().map(|&t| solver.path(t)).collect(),
+        touched_fraction: touched as f64 / mesh.vertex_count().max(1) as f64,
+    })
+}
+
+/// A path found on `part` in the whole mesh's numbering, its ends as the caller gave them
+/// (`target`, and the source among `sources` whose part point it ends at).
+fn path_in_whole(
+    mesh: &TriMesh,
+    part: &Part,
+    path: SurfacePath,
+    target: SurfacePoint,
+    sources: &[SurfacePoint],
+    local_sources: &[SurfacePoint],
+) -> SurfacePath {
+    let mut points: Vec<SurfacePoint> = path
+        .points
+        .iter()
+        .map(|&p| part.point_in_whole(mesh, p))
+        .collect();
+    if let Some(first) = points.first_mut() {
+        *first = target;
+    }
+    let source = path
+        .points
+        .last()
+        .and_then(|end| local_sources.iter().position(|s| s == end));
+    if let (Some(i), Some(last)) = (source, points.last_mut()) {
+        *last = sources[i];
+    }
+    SurfacePath { points }
 }
 
 /// The part of `mesh` holding every face that comes within `region`, or `None` when that is
