@@ -116,6 +116,21 @@ impl TriMesh {
         total / n as f64
     }
 
+    /// Length of the longest undirected edge (0 for a mesh without edges): the reach of a face
+    /// beyond its corners, which bounds the part of a mesh that a region of it needs.
+    ///
+    /// ```
+    /// let grid = trimetric::shapes::plane_grid(2, 2, 1.0, 1.0);
+    /// assert!((grid.longest_edge_length() - 0.5f64.hypot(0.5)).abs() < 1e-12);
+    /// ```
+    pub fn longest_edge_length(&self) -> f64 {
+        (0..self.connectivity().edge_count() as u32)
+            .into_par_iter()
+            .map(|e| self.edge_length(e))
+            .filter(|l| l.is_finite())
+            .reduce(|| 0.0, f64::max)
+    }
+
     /// Bounding box of the finite vertex positions, or `None` when there is none.
     pub fn bounding_box(&self) -> Option<Aabb> {
         Aabb::from_points(self.positions())

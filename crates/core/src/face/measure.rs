@@ -63,11 +63,13 @@
 
 use std::collections::BTreeMap;
 
+use rayon::prelude::*;
+
 use crate::error::{Error, Result};
 use crate::face::landmark::LandmarkSet;
 use crate::geodesic::{self, Method};
 use crate::math::Vec3;
-use crate::mesh::TriMesh;
+use crate::mesh::{Part, TriMesh};
 use crate::spatial::SurfaceIndex;
 use crate::surface_point::SurfacePoint;
 
@@ -316,14 +318,23 @@ pub fn measure(
             by_source.entry(pairs[i].from.as_str()).or_default().push(i);
         }
     }
-    for (source, members) in by_source {
-        let s = points[source];
-        let mut target_names: Vec<&str> = members.iter().map(|&i| pairs[i].to.as_str()).collect();
-        target_names.sort_unstable();
-        target_names.dedup();
-        let targets: Vec<SurfacePoint> = target_names.iter().map(|n| points[*n]).collect();
-        let g = geodesic::solve(mesh, method, &[s], &targets)?;
-        for &i in &members {
+    // The sources are independent: solve them in parallel, then fill in the pairs.
+    let groups: Vec<(&str, Vec<usize>)> = by_source.into_iter().collect();
+    let solved = groups
+        .par_iter()
+        .map(|(source, members)| {
+            let s = points[*source];
+            let mut target_names: Vec<&str> =
+                members.iter().map(|&i| pairs[i].to.as_str()).collect();
+            target_names.sort_unstable();
+            target_names.dedup();
+            let targets: Vec<SurfacePoint> = target_names.iter().map(|n| points[*n]).collect();
+            let g = geodesic::solve(mesh, method, &[s], &targets)?;
+            Ok((s, target_names, targets, g))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    for ((_, members), (s, target_names, targets, g)) in groups.iter().zip(solved) {
+        for &i in members {
             let k = target_names
                 .binary_search(&pairs[i].to.as_str())
                 .expect("every target is listed");
@@ -446,7 +457,7 @@ pub fn measure_regions(
 ) -> Result<Vec<RegionMeasurement>> {
     let scale = 1.0 / set.units.millimetres();
     regions
-        .iter()
+        .par_iter()
         .map(|r| {
             if !(r.radius_mm.is_finite() && r.radius_mm > 0.0) {
                 return Err(Error::InvalidInput(format!(
@@ -489,40 +500,21 @@ pub fn geodesic_disc(
         Error::InvalidInput("a region centre cannot be put on the surface".to_string())
     })?;
     let c = hit.point;
-    // The sub-mesh that holds every path of length <= radius from c.
+    // The part of the mesh that holds every path of length <= radius from c: the faces that
+    // meet the ball of that radius have their corners within one edge length of it.
     let conn = mesh.connectivity();
-    let mut keep = Vec::new();
-    for f in 0..mesh.face_count() {
-        let p = mesh.triangle(f as u32);
-        let edge = p[0]
-            .distance(p[1])
-            .max(p[1].distance(p[2]))
-            .max(p[2].distance(p[0]));
-        if p.iter().any(|q| q.distance(c) <= radius + edge) {
-            keep.push(f);
-        }
-    }
-    let mut new_id = vec![u32::MAX; mesh.vertex_count()];
-    let mut old_id = Vec::new();
-    let mut faces = Vec::with_capacity(keep.len());
-    for &f in &keep {
-        let tri = mesh.faces()[f];
-        faces.push(tri.map(|v| {
-            if new_id[v as usize] == u32::MAX {
-                new_id[v as usize] = old_id.len() as u32;
-                old_id.push(v);
-            }
-            new_id[v as usize]
-        }));
-    }
-    let positions: Vec<Vec3> = old_id.iter().map(|&v| mesh.position(v)).collect();
-    let sub = TriMesh::new(positions, faces)?;
-    let sub_index = SurfaceIndex::new(&sub);
+    let longest = mesh.longest_edge_length();
+    let near: Vec<u32> = (0..mesh.vertex_count() as u32)
+        .filter(|&v| !conn.is_unused_vertex(v) && mesh.position(v).distance(c) <= radius + longest)
+        .collect();
+    let part = Part::new(mesh, &near)?;
+    let (sub, old_id) = (part.mesh(), part.whole_vertices());
+    let sub_index = SurfaceIndex::new(sub);
     let start = sub_index
-        .closest_point(&sub, c)
+        .closest_point(sub, c)
         .ok_or_else(|| Error::InvalidInput("empty region".to_string()))?
-        .surface_point(&sub, SNAP_TOLERANCE);
-    let g = geodesic::solve(&sub, method, &[start], &[])?;
+        .surface_point(sub, SNAP_TOLERANCE);
+    let g = geodesic::solve(sub, method, &[start], &[])?;
     let d = g.field.as_slice();
     let mut weights: BTreeMap<u32, f64> = BTreeMap::new();
     let (mut area, mut normal_sum) = (0.0, Vec3::new(0.0, 0.0, 0.0));

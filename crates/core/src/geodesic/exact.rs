@@ -420,9 +420,7 @@ fn path_in_whole(
 /// most of the mesh (running on the whole mesh is then cheaper than copying it).
 fn part_within(mesh: &TriMesh, region: &Region) -> Option<Part> {
     let conn = mesh.connectivity();
-    let longest = (0..conn.edge_count() as u32)
-        .map(|e| mesh.edge_length(e))
-        .fold(0.0, f64::max);
+    let longest = mesh.longest_edge_length();
     // A face that meets the region has its corners within one edge length of a point of it.
     let near: Vec<u32> = (0..mesh.vertex_count() as u32)
         .filter(|&v| !conn.is_unused_vertex(v) && region.within(mesh.position(v), 2.0 * longest))
