@@ -28,8 +28,10 @@ const DEGENERATE: f64 = 1e-10;
 /// Bounding volume hierarchies over the faces and vertices of a [`TriMesh`], for closest-point
 /// and nearest-vertex queries, typically in O(log n).
 ///
-/// The index stores no geometry: every query takes the mesh it was built from (passing a
-/// different mesh gives meaningless answers or panics). Faces with a non-finite coordinate and
+/// The index keeps a copy of the face corners and vertex positions in its own order, so that a
+/// query reads the triangles of a leaf from one place (72 bytes per face, 24 per vertex).
+/// Queries take the mesh it was built from: the face ids and barycentric coordinates refer to
+/// it (another mesh gives meaningless answers). Faces with a non-finite coordinate and
 /// faces that repeat a vertex index (no area, no edges in the
 /// [`Connectivity`](crate::mesh::Connectivity)) are left out; geometrically degenerate faces
 /// with distinct corners are kept and handled as segments or points. Queries take `&self`,
@@ -49,7 +51,12 @@ const DEGENERATE: f64 = 1e-10;
 #[derive(Clone, Debug)]
 pub struct SurfaceIndex {
     faces: Bvh,
+    /// The corners of each indexed face, in the order of `faces.items`: a query reads the
+    /// triangles of a leaf from one place instead of chasing face and vertex indices.
+    corners: Vec<[Vec3; 3]>,
     vertices: Bvh,
+    /// The position of each indexed vertex, in the order of `vertices.items`.
+    points: Vec<Vec3>,
 }
 
 /// The point of the surface nearest to a query point.
@@ -116,9 +123,12 @@ impl SurfaceIndex {
             .filter(|&v| used[v as usize])
             .map(|v| (v, Aabb::from_point(mesh.position(v))))
             .collect();
+        let (faces, vertices) = (Bvh::new(faces), Bvh::new(vertices));
         SurfaceIndex {
-            faces: Bvh::new(faces),
-            vertices: Bvh::new(vertices),
+            corners: faces.items.iter().map(|&f| mesh.triangle(f)).collect(),
+            points: vertices.items.iter().map(|&v| mesh.position(v)).collect(),
+            faces,
+            vertices,
         }
     }
 
@@ -175,15 +185,16 @@ impl SurfaceIndex {
         if !p.is_finite() {
             return None;
         }
+        debug_assert!(self.corners.len() <= mesh.face_count(), "the index is of another mesh");
         self.faces
-            .nearest(p, bound_squared, |f| {
-                let corners = mesh.triangle(f);
+            .nearest(p, bound_squared, |slot| {
+                let corners = self.corners[slot];
                 let bary = closest_on_triangle(p, corners);
                 let point = corners[0] * bary[0] + corners[1] * bary[1] + corners[2] * bary[2];
-                ((point - p).norm_squared(), (f, bary, point))
+                ((point - p).norm_squared(), (bary, point))
             })
-            .map(|(d2, (face, bary, point))| ClosestPoint {
-                face,
+            .map(|(d2, slot, (bary, point))| ClosestPoint {
+                face: self.faces.items[slot],
                 bary,
                 point,
                 distance: d2.sqrt(),
@@ -208,11 +219,10 @@ impl SurfaceIndex {
         if !p.is_finite() {
             return None;
         }
+        debug_assert!(self.points.len() <= mesh.vertex_count(), "the index is of another mesh");
         self.vertices
-            .nearest(p, f64::INFINITY, |v| {
-                ((mesh.position(v) - p).norm_squared(), v)
-            })
-            .map(|(_, v)| v)
+            .nearest(p, f64::INFINITY, |slot| ((self.points[slot] - p).norm_squared(), ()))
+            .map(|(_, slot, ())| self.vertices.items[slot])
     }
 }
 
@@ -247,16 +257,17 @@ impl Bvh {
     }
 
     /// The item minimising `distance_squared`, which must return the squared distance from
-    /// the query point `p` to the item (never less than to its box) and a payload, among the
-    /// items closer than `bound` (squared); boxes beyond it are never opened.
+    /// the query point `p` to the item in the given slot of `items` (never less than to its
+    /// box) and a payload, among the items closer than `bound` (squared); boxes beyond it are
+    /// never opened. Returns the distance, the slot and the payload.
     fn nearest<T>(
         &self,
         p: Vec3,
         bound: f64,
-        mut distance_squared: impl FnMut(u32) -> (f64, T),
-    ) -> Option<(f64, T)> {
+        mut distance_squared: impl FnMut(usize) -> (f64, T),
+    ) -> Option<(f64, usize, T)> {
         let root = self.nodes.first()?;
-        let mut best: Option<(f64, T)> = None;
+        let mut best: Option<(f64, usize, T)> = None;
         let mut best_d2 = bound;
         let mut stack = [(0u32, 0.0f64); STACK_SIZE];
         stack[0] = (0, root.bounds.distance_squared(p));
@@ -270,11 +281,11 @@ impl Bvh {
             let node = &self.nodes[n as usize];
             if node.count > 0 {
                 let start = node.start as usize;
-                for &item in &self.items[start..start + node.count as usize] {
-                    let (d2, payload) = distance_squared(item);
+                for slot in start..start + node.count as usize {
+                    let (d2, payload) = distance_squared(slot);
                     if d2 < best_d2 {
                         best_d2 = d2;
-                        best = Some((d2, payload));
+                        best = Some((d2, slot, payload));
                     }
                 }
             } else {
