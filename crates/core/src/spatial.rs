@@ -185,7 +185,10 @@ impl SurfaceIndex {
         if !p.is_finite() {
             return None;
         }
-        debug_assert!(self.corners.len() <= mesh.face_count(), "the index is of another mesh");
+        debug_assert!(
+            self.corners.len() <= mesh.face_count(),
+            "the index is of another mesh"
+        );
         self.faces
             .nearest(p, bound_squared, |slot| {
                 let corners = self.corners[slot];
@@ -219,9 +222,14 @@ impl SurfaceIndex {
         if !p.is_finite() {
             return None;
         }
-        debug_assert!(self.points.len() <= mesh.vertex_count(), "the index is of another mesh");
+        debug_assert!(
+            self.points.len() <= mesh.vertex_count(),
+            "the index is of another mesh"
+        );
         self.vertices
-            .nearest(p, f64::INFINITY, |slot| ((self.points[slot] - p).norm_squared(), ()))
+            .nearest(p, f64::INFINITY, |slot| {
+                ((self.points[slot] - p).norm_squared(), ())
+            })
             .map(|(_, slot, ())| self.vertices.items[slot])
     }
 }

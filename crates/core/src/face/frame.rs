@@ -8,7 +8,8 @@
 //! 2. For the most protruding candidates (at least 30 mm apart), a mirror plane through the
 //!    candidate and its normal is searched over 36 rotations about the normal, the best refined
 //!    by mirror ICP ([`refine_mirror_plane`]) over the surface within 70 mm. The candidate
-//!    whose region is most mirror-symmetric, weighted by protrusion, is the nose tip.
+//!    whose region is most mirror-symmetric after 10 ICP steps, weighted by protrusion, is the
+//!    nose tip, and only its registration runs on to convergence.
 //! 3. Forward is the mean normal of the face around the tip, within the plane. Up is the
 //!    direction in the plane along which the surface stays closest to the tip: the nasal
 //!    dorsum rises gently towards the forehead, while below the tip the columella drops back
@@ -39,6 +40,10 @@ const CANDIDATES: usize = 6;
 const MIRROR_RADIUS: f64 = 70.0;
 /// Rotations of the initial plane about the tip normal.
 const PLANE_ANGLES: usize = 36;
+/// Mirror ICP iterations that rank the nose-tip candidates; only the winner's registration
+/// runs on to convergence. An ICP step depends only on the current plane, so the winner ends
+/// at the same plane as if every candidate had been refined to the end.
+const RANKING_ITERATIONS: usize = 10;
 
 /// A right-handed orthonormal frame attached to the face: origin at the nose tip, `left`
 /// towards the subject's left (normal of the mid-sagittal plane), `up` towards the forehead,
@@ -87,6 +92,9 @@ pub struct MirrorFit {
     pub inlier_fraction: f64,
     /// ICP iterations run.
     pub iterations: usize,
+    /// The last iteration moved the plane by less than the stop rule (1e-6 rad and 1e-6 of
+    /// the cut-off distance): false when the iteration limit or a lack of matches ended it.
+    pub converged: bool,
 }
 
 /// Options of the mirror ICP.
@@ -161,6 +169,7 @@ pub fn refine_mirror_plane_with(
         rms: f64::INFINITY,
         inlier_fraction: 0.0,
         iterations: 0,
+        converged: false,
     };
     for iteration in 1..=options.max_iterations {
         let pairs = mirror_pairs(mesh, index, samples, &plane, options);
@@ -174,9 +183,10 @@ pub fn refine_mirror_plane_with(
             rms,
             inlier_fraction: pairs.len() as f64 / samples.len() as f64,
             iterations: iteration,
+            converged: turn < 1e-6 && shift < 1e-6 * options.max_distance,
         };
         plane = next;
-        if turn < 1e-6 && shift < 1e-6 * options.max_distance {
+        if fit.converged {
             break;
         }
     }
@@ -309,11 +319,15 @@ pub(crate) fn detect_frame(
         ));
     }
     let options = MirrorOptions::for_units(1.0);
+    let ranking = MirrorOptions {
+        max_iterations: RANKING_ITERATIONS,
+        ..options
+    };
     let facing = facing_direction(mesh);
     let mut best: Option<(f64, usize, MirrorFit)> = None;
     for &c in &candidates {
         let region = front_region(cloud, c, MIRROR_RADIUS);
-        let Some(fit) = best_mirror_about(mesh, index, cloud, c, &region, &options) else {
+        let Some(fit) = best_mirror_about(mesh, index, cloud, c, &region, &ranking) else {
             continue;
         };
         let score = protrusion[c] * (1.0 + facing.dot(cloud.normals[c])) / (1.0 + fit.rms);
@@ -321,9 +335,16 @@ pub(crate) fn detect_frame(
             best = Some((score, c, fit));
         }
     }
-    let (_, tip, mirror) = best.ok_or_else(|| {
+    let (_, tip, ranked) = best.ok_or_else(|| {
         Error::InvalidInput("face: no mirror-symmetric region around a nose-tip candidate".into())
     })?;
+    let mirror = finish_refinement(
+        mesh,
+        index,
+        &front_region(cloud, tip, MIRROR_RADIUS),
+        ranked,
+        &options,
+    );
     let runner_up = candidates
         .iter()
         .filter(|&&c| c != tip)
@@ -447,6 +468,32 @@ fn best_mirror_about(
     refine_mirror_plane_with(mesh, index, region, initial.plane, options).ok()
 }
 
+/// Continues the mirror ICP of `fit` (stopped by a lower iteration limit) over `samples` up to
+/// the limit of `options`, counting the iterations of both runs: the same fit as one run with
+/// that limit (a run stopped for want of matches stops again at once).
+fn finish_refinement(
+    mesh: &TriMesh,
+    index: &SurfaceIndex,
+    samples: &[Vec3],
+    fit: MirrorFit,
+    options: &MirrorOptions,
+) -> MirrorFit {
+    if fit.converged {
+        return fit;
+    }
+    let rest = MirrorOptions {
+        max_iterations: options.max_iterations.saturating_sub(fit.iterations),
+        ..*options
+    };
+    match refine_mirror_plane_with(mesh, index, samples, fit.plane, &rest) {
+        Ok(more) => MirrorFit {
+            iterations: fit.iterations + more.iterations,
+            ..more
+        },
+        Err(_) => fit,
+    }
+}
+
 /// The normalised sum of the sample normals within `radius` of `p`.
 fn mean_normal_near(cloud: &Cloud, p: Vec3, radius: f64) -> Option<Vec3> {
     let mut sum = Vec3::ZERO;
@@ -503,4 +550,35 @@ fn orient(cloud: &Cloud, tip: Vec3, plane: &Plane) -> Result<FaceFrame> {
         up: up * sign,
         forward,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes::{AnalyticSurface, Layout};
+
+    #[test]
+    fn a_registration_finished_later_ends_where_one_run_ends() {
+        let ellipsoid = AnalyticSurface::Ellipsoid {
+            a: 60.0,
+            b: 80.0,
+            c: 40.0,
+        };
+        let mesh = ellipsoid.mesh(5_000, Layout::Regular).mesh;
+        let index = SurfaceIndex::new(&mesh);
+        let samples: Vec<Vec3> = mesh.positions().iter().step_by(3).copied().collect();
+        let tilted = Vec3::new(1.0, 25f64.to_radians().tan(), 0.2);
+        let initial = Plane::new(Vec3::new(8.0, 0.0, 0.0), tilted).unwrap();
+        let options = MirrorOptions::for_units(1.0);
+        let whole = refine_mirror_plane_with(&mesh, &index, &samples, initial, &options).unwrap();
+        assert!(whole.converged && whole.iterations > 3, "{whole:?}");
+        let short = MirrorOptions {
+            max_iterations: 3,
+            ..options
+        };
+        let first = refine_mirror_plane_with(&mesh, &index, &samples, initial, &short).unwrap();
+        assert!(!first.converged && first.iterations == 3);
+        let finished = finish_refinement(&mesh, &index, &samples, first, &options);
+        assert_eq!(finished, whole);
+    }
 }
