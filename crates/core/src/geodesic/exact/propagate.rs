@@ -272,9 +272,10 @@ impl Run {
     }
 
     /// Propagates the windows waiting on half-edge `h` across its face, unless a better
-    /// key has been queued for it since or they became useless. A window trimmed since it
-    /// was queued leaves the old key, a lower bound, which is all the order and the early
-    /// stop need.
+    /// key has been queued for it since. A window trimmed since it was queued leaves the old
+    /// key, a lower bound, which is all the order and the early stop need. (Checking again
+    /// whether an end vertex now beats a window everywhere found 968 of 11 million on igea
+    /// and none on the spheres; its children meet that check at insertion anyway.)
     fn pop_halfedge(&mut self, s: &Surface, h: u32, key: f64) {
         if key != self.queued_at[h as usize] {
             return;
@@ -290,9 +291,7 @@ impl Run {
             }
         }
         for w in &crossing {
-            if !self.dominated_by_ends(s, w) {
-                self.propagate(s, w);
-            }
+            self.propagate(s, w);
         }
         crossing.clear();
         self.crossing = crossing;
@@ -423,7 +422,8 @@ impl Run {
         }
         // The windows overlapping `new` (the list is sorted and disjoint).
         let start = list.partition_point(|w| w.hi <= new.lo);
-        let end = start + list[start..].partition_point(|w| w.lo < new.hi);
+        // Few windows overlap a new one (about one on average): step rather than bisect.
+        let end = start + list[start..].iter().take_while(|w| w.lo < new.hi).count();
         self.split_edge(&list[start..end], &new);
         self.merge_segments(min_len);
         if self.segments.iter().any(|seg| seg.owner == NEW) {
