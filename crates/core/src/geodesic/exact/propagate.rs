@@ -275,7 +275,7 @@ impl Run {
     /// key has been queued for it since. A window trimmed since it was queued leaves the old
     /// key, a lower bound, which is all the order and the early stop need. (Checking again
     /// whether an end vertex now beats a window everywhere found 968 of 11 million on igea
-    /// and none on the spheres; its children meet that check at insertion anyway.)
+    /// and none on the spheres; each child is checked against its own edge at insertion.)
     fn pop_halfedge(&mut self, s: &Surface, h: u32, key: f64) {
         if key != self.queued_at[h as usize] {
             return;
