@@ -191,6 +191,20 @@ fn unit_warnings_of(mesh: &TriMesh, units: Units) -> Vec<String> {
     trimetric::face::detect::unit_warnings(mesh, units)
 }
 
+/// A model that is no face gets an error from the scale search, not landmarks with a warning
+/// (the bunny's best scale spread its landmark distances by 26% around adult proportions).
+#[test]
+fn the_scale_search_refuses_what_is_not_a_face() {
+    let Some(data) = shared_data() else { return };
+    let bunny = io::read(data.join("general/bunny-manifold.obj")).unwrap();
+    let options = DetectOptions {
+        units: Units::Mm,
+        find_scale: true,
+    };
+    let error = detect_landmarks(&bunny, &options).unwrap_err().to_string();
+    assert!(error.contains("does not look like a face"), "{error}");
+}
+
 /// igea is a marble head at 0.38 of life size: at its stated units the landmark windows do
 /// not fit it (mean error 47 mm of the statue), with the life-size search they do. Measured:
 /// factor 2.66 (a face 0.3755 times life size), mean error 1.94 mm of the statue over the 18

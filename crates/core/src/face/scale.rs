@@ -41,6 +41,13 @@ const NORMS: [(&str, &str, f64); 9] = [
 /// Fewest pairs a detection must measure to be judged.
 const MIN_PAIRS: usize = 6;
 
+/// Largest spread of the best scale's log ratios for the scan to count as a face. Measured
+/// with the scale search: the shared faces and statues 0.09–0.17 (facefuns 0.09 and 0.14,
+/// stfaces 0.17 and 0.13, the range map 0.09, nefertiti 0.13, laurana 0.12, igea 0.11,
+/// demosthenes 0.16); things that are not faces 0.26 (a bunny), 0.33 (the Stanford bunny),
+/// 0.37 (the armadillo). Landmarks that spread wider are on no face's features.
+const MAX_SPREAD: f64 = 0.22;
+
 /// Range of life-size bounding-box diagonals the ladder covers (a face mask to a bust), mm.
 const DIAGONALS: (f64, f64) = (180.0, 1000.0);
 
@@ -82,7 +89,8 @@ pub struct LifeSize {
 ///
 /// # Errors
 /// [`Error::InvalidInput`] when the mesh has no faces, or no candidate factor gives landmarks
-/// consistent with a face.
+/// consistent with a face (at the best one they spread by more than 22% around the adult
+/// proportions).
 pub fn life_size_factor(mesh: &TriMesh, units: Units) -> Result<LifeSize> {
     let diagonal = mesh
         .bounding_box()
@@ -106,10 +114,20 @@ pub fn life_size_factor(mesh: &TriMesh, units: Units) -> Result<LifeSize> {
         })?;
     // One correction by the size the landmarks imply, kept if it fits at least as well.
     let corrected = best.factor * (-best.fit.mean_log).exp();
-    Ok(match judge(mesh, units, corrected) {
+    let best = match judge(mesh, units, corrected) {
         Some(better) if better.fit.badness() <= best.fit.badness() => better,
         _ => best,
-    })
+    };
+    if best.fit.spread > MAX_SPREAD {
+        return Err(Error::InvalidInput(format!(
+            "face: this does not look like a face: at the best scale its landmark distances \
+             differ from adult means by {:.0}% (spread; faces, statues included, stay below \
+             {:.0}%)",
+            100.0 * best.fit.spread,
+            100.0 * MAX_SPREAD
+        )));
+    }
+    Ok(best)
 }
 
 /// Detects the landmarks with the scan taken `factor` times its size and compares them with
