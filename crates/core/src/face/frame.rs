@@ -324,7 +324,7 @@ pub(crate) fn detect_frame(
         ..options
     };
     let facing = facing_direction(mesh);
-    let mut best: Option<(f64, usize, MirrorFit)> = None;
+    let mut best: Option<(f64, usize, MirrorFit, Vec<Vec3>)> = None;
     for &c in &candidates {
         let region = front_region(cloud, c, MIRROR_RADIUS);
         let Some(fit) = best_mirror_about(mesh, index, cloud, c, &region, &ranking) else {
@@ -332,19 +332,13 @@ pub(crate) fn detect_frame(
         };
         let score = protrusion[c] * (1.0 + facing.dot(cloud.normals[c])) / (1.0 + fit.rms);
         if best.as_ref().is_none_or(|b| score > b.0) {
-            best = Some((score, c, fit));
+            best = Some((score, c, fit, region));
         }
     }
-    let (_, tip, ranked) = best.ok_or_else(|| {
+    let (_, tip, ranked, region) = best.ok_or_else(|| {
         Error::InvalidInput("face: no mirror-symmetric region around a nose-tip candidate".into())
     })?;
-    let mirror = finish_refinement(
-        mesh,
-        index,
-        &front_region(cloud, tip, MIRROR_RADIUS),
-        ranked,
-        &options,
-    );
+    let mirror = finish_refinement(mesh, index, &region, ranked, &options);
     let runner_up = candidates
         .iter()
         .filter(|&&c| c != tip)

@@ -53,8 +53,9 @@
 //!   normalised sum of its area vectors): a protrusion volume, rigid-motion invariant and
 //!   mirrored with the disc.
 //!
-//! The discs are computed on the sub-mesh of faces with a corner within Euclidean distance
-//! `r` + the longest edge of the centre, which holds every surface path of length `≤ r`.
+//! The discs are computed on the part of the mesh whose vertices lie within Euclidean distance
+//! `r` + the mesh's longest edge of the centre ([`Part`]), which holds every face that meets
+//! the ball of radius `r` and so every surface path of length `≤ r`.
 //! A disc that reaches the mesh boundary is flagged `truncated`.
 //!
 //! Default regions ([`default_regions`]), radii in mm (converted with [`LandmarkSet::units`]):
