@@ -2,11 +2,24 @@
 //! `crates/core/tests/data/landmarks/` on the face scans of `../shared/data/faces/`.
 //!
 //! `cargo run --release -p trimetric --example landmark_accuracy [stem ...]`
+//!
+//! `VERBOSE=1` adds each error in the face frame (left, up, forward) and the reference there;
+//! `LOCAL_MIRROR=1` adds, for the midline landmarks, where the surface within 15 mm of the
+//! detected point is most mirror-symmetric (the offset of the best plane parallel to the
+//! mid-sagittal one, searched ±6 mm in 0.25 mm steps) and where the reference lies.
 
 use std::path::Path;
 use std::time::Instant;
 
-use trimetric::face::{detect_landmarks, DetectOptions, LandmarkSet, LANDMARK_NAMES};
+use trimetric::face::frame::{refine_mirror_plane_with, MirrorOptions};
+use trimetric::face::{
+    detect_landmarks, DetectOptions, FaceAnalysis, LandmarkSet, Plane, LANDMARK_NAMES,
+};
+use trimetric::spatial::SurfaceIndex;
+use trimetric::TriMesh;
+
+/// The midline landmarks.
+const MIDLINE: [&str; 8] = ["prn", "sn", "n", "ls", "li", "sto", "pg", "gn"];
 
 const FACES: [(&str, &str); 9] = [
     ("facefuns_f26", "facefuns_f26.ply"),
@@ -71,6 +84,9 @@ fn main() {
                 (None, None) => {}
             }
         }
+        if std::env::var("LOCAL_MIRROR").is_ok() {
+            print_local_mirror(&mesh, &found, &reference);
+        }
         let mean = errors.iter().sum::<f64>() / errors.len().max(1) as f64;
         println!(
             "\n  mean {mean:.2} mm over {} warnings {:?}",
@@ -81,4 +97,47 @@ fn main() {
     }
     let mean = all.iter().sum::<f64>() / all.len().max(1) as f64;
     println!("overall mean {mean:.2} mm over {}", all.len());
+}
+
+/// For each midline landmark: the lateral offset (mm, towards the subject's left) of the plane
+/// parallel to the mid-sagittal one about which the surface within 15 mm of the detected point
+/// is most mirror-symmetric, and the reference's lateral coordinate.
+fn print_local_mirror(mesh: &TriMesh, found: &FaceAnalysis, reference: &LandmarkSet) {
+    let mm = reference.units.millimetres();
+    let index = SurfaceIndex::new(mesh);
+    let frame = found.frame;
+    let options = MirrorOptions {
+        keep: 0.8,
+        max_distance: 5.0 / mm,
+        // One step: the RMS reported is the one of the plane given.
+        max_iterations: 1,
+    };
+    for name in MIDLINE {
+        let (Some(p), Some(r)) = (found.landmarks.position(name), reference.position(name)) else {
+            continue;
+        };
+        let samples: Vec<_> = mesh
+            .positions()
+            .iter()
+            .copied()
+            .filter(|q| q.distance(p) * mm <= 15.0)
+            .collect();
+        let rms_at = |t: f64| {
+            let plane = Plane::new(frame.origin + frame.left * (t / mm), frame.left)?;
+            let fit = refine_mirror_plane_with(mesh, &index, &samples, plane, &options).ok()?;
+            Some(fit.rms * mm)
+        };
+        let best = (-24..=24)
+            .map(|k| k as f64 * 0.25)
+            .filter_map(|t| rms_at(t).map(|rms| (t, rms)))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((t, rms)) = best {
+            let lateral = |q| frame.to_local(q).x * mm;
+            print!(
+                "\n    {name:4} local mirror plane at {t:5.2} mm (RMS {rms:.2} mm); detected at {:5.2}, reference at {:5.2}",
+                lateral(p),
+                lateral(r)
+            );
+        }
+    }
 }
