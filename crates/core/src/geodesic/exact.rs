@@ -41,7 +41,12 @@
 //! field that runs on to the far side, so the count grows like n^1.5 — about 15 windows per
 //! edge on a 10k-vertex icosphere, 33 at 40k (4.0 million), 28 on the 134k-vertex igea
 //! scan (11 million). Hardly any work is wasted: at 40k, 4.03 million windows are inserted,
-//! 3.99 million survive and each crosses its face once. The queue is a radix heap (O(1)
+//! 3.99 million survive and each crosses its face once. The pruning rules of the improved
+//! Chen–Han and vertex-oriented methods (Xin & Wang 2009; Qin et al. 2016) have nothing left to
+//! remove here: measured at 40k, "one angle, one split" (a window that is not the best way to
+//! the apex of the face it enters lights only its own side of the best path) would drop 1 260
+//! of the 4.03 million children, the apex filter (the apex's distance plus the straight line
+//! beats the window at its end) none. The queue is a radix heap (O(1)
 //! push); buffers are reused between runs of the same [`ExactSolver`].
 //!
 //! Memory: [`ExactSolver::distances`] keeps every window (48 bytes each) for the queries;
