@@ -205,6 +205,29 @@ fn the_scale_search_refuses_what_is_not_a_face() {
     assert!(error.contains("does not look like a face"), "{error}");
 }
 
+/// A model at head size that is no face gets landmarks only with a warning: the bunny, scaled to
+/// 200 mm, shows no eyes or mouth corners, so only four of the nine face proportions can be
+/// measured.
+#[test]
+fn a_head_sized_model_without_eyes_is_flagged() {
+    let Some(data) = shared_data() else { return };
+    let bunny = io::read(data.join("general/bunny-manifold.obj")).unwrap();
+    let scaled = TriMesh::new(
+        bunny.positions().iter().map(|&p| p * 80.0).collect(),
+        bunny.faces().to_vec(),
+    )
+    .unwrap();
+    let found = detect(&scaled, Units::Mm);
+    assert!(
+        found
+            .warnings
+            .iter()
+            .any(|w| w.contains("face proportions")),
+        "{:?}",
+        found.warnings
+    );
+}
+
 /// igea is a marble head at 0.38 of life size: at its stated units the landmark windows do
 /// not fit it (mean error 47 mm of the statue), with the life-size search they do. Measured:
 /// factor 2.66 (a face 0.3755 times life size), mean error 1.94 mm of the statue over the 18

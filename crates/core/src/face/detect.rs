@@ -99,7 +99,10 @@ pub struct FaceAnalysis {
 /// Fails when the mesh has no faces or nothing like a nose tip stands out.
 pub fn detect_landmarks(mesh: &TriMesh, options: &DetectOptions) -> Result<FaceAnalysis> {
     if !options.find_scale {
-        return detect_at_scale(mesh, options.units, 1.0);
+        let mut analysis = detect_at_scale(mesh, options.units, 1.0)?;
+        let warning = super::scale::proportion_warning(&analysis);
+        analysis.warnings.extend(warning);
+        return Ok(analysis);
     }
     let super::scale::LifeSize {
         factor,

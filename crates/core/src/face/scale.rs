@@ -142,6 +142,26 @@ fn judge(mesh: &TriMesh, units: Units, factor: f64) -> Option<LifeSize> {
     })
 }
 
+/// A warning about a detection at the stated size where fewer than [`MIN_PAIRS`] of the nine
+/// proportions of [`NORMS`] can be measured: the eyes, the mouth or the nasal root were not
+/// found, so the scan shows part of a face, or no face (the shared faces measure all nine,
+/// the range map seven; a bunny at head size four, the armadillo three).
+pub(super) fn proportion_warning(analysis: &FaceAnalysis) -> Option<String> {
+    let set = &analysis.landmarks;
+    let measurable = NORMS
+        .iter()
+        .filter(|(a, b, _)| set.get(a).is_some() && set.get(b).is_some())
+        .count();
+    (measurable < MIN_PAIRS).then(|| {
+        format!(
+            "only {measurable} of the {} face proportions could be measured between the \
+             landmarks found (missing: {}): the scan shows part of a face, or no face",
+            NORMS.len(),
+            set.missing.join(", ")
+        )
+    })
+}
+
 /// The log ratios of the measured pair distances (`mm` millimetres per scan unit) to the norms.
 fn fit_to_norms(analysis: &FaceAnalysis, mm: f64) -> Option<Fit> {
     let set = &analysis.landmarks;
