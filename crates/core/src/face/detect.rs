@@ -96,7 +96,10 @@ pub struct FaceAnalysis {
 /// Finds the face's frame, its mid-sagittal plane and the landmarks of [`LANDMARK_NAMES`] (see
 /// the module docs for how each is found).
 ///
-/// Fails when the mesh has no faces or nothing like a nose tip stands out.
+/// Fails when the mesh has no faces or nothing like a nose tip stands out, and with
+/// [`DetectOptions::find_scale`] when no scale gives landmarks in a face's proportions. Without
+/// it, a detection that leaves fewer than six of the nine Farkas proportions of
+/// [`super::scale`] measurable (no eyes or mouth found) carries a warning.
 pub fn detect_landmarks(mesh: &TriMesh, options: &DetectOptions) -> Result<FaceAnalysis> {
     if !options.find_scale {
         let mut analysis = detect_at_scale(mesh, options.units, 1.0)?;
