@@ -36,10 +36,14 @@
 //! - **Vertices without geometry** (used by no face, or only by faces whose corners
 //!   coincide) get identity rows too and are reported unreachable, as are vertices in
 //!   components that contain no source.
-//! - **Topology**: the operators need no orientation and no twins, but the method is only
-//!   defined on manifolds: non-manifold edges and vertices are rejected (see
-//!   [`crate::repair`]). Boundaries, holes, several components and slivers (see the
-//!   regularisation in [`crate::laplacian`]) are fine.
+//! - **Topology**: the operators are sums over faces and need neither orientation nor twins,
+//!   so inconsistently oriented faces give the same field, and a bow-tie vertex (separate fans
+//!   of faces meeting at one vertex, as in the raw range scans) simply joins its fans, which
+//!   is where shortest paths cross between them (the exact method treats such a vertex as a
+//!   pseudo-source the same way). Edges with more than two faces are rejected (see
+//!   [`crate::repair`]): there the gradient's flux has no side to go. Boundaries, holes,
+//!   several components and slivers (see the regularisation in [`crate::laplacian`]) are
+//!   fine.
 //!
 //! The heat decays roughly geometrically per edge ring, so on meshes with many thousands of
 //! rings between a source and the far side, `u` can underflow; the distance is then computed
@@ -155,7 +159,7 @@ impl HeatSolver {
     /// # Errors
     /// [`Error::InvalidInput`] for a mesh without faces, non-finite coordinates, a
     /// non-positive or non-finite `time_factor`, or a failed factorisation;
-    /// [`Error::Topology`] for non-manifold edges or vertices.
+    /// [`Error::Topology`] for edges shared by more than two faces.
     pub fn new(mesh: &TriMesh, options: HeatOptions) -> Result<Self> {
         check_input(mesh, options)?;
         let conn = mesh.connectivity();
@@ -457,16 +461,6 @@ fn check_input(mesh: &TriMesh, options: HeatOptions) -> Result<()> {
             "heat method needs a manifold mesh: edge {a}-{b} is shared by {} faces \
              (trimetric::repair can split it)",
             conn.edge_face_count(e)
-        )));
-    }
-    if let Some(v) = (0..mesh.vertex_count() as u32)
-        .into_par_iter()
-        .find_first(|&v| conn.fan_count(v) > 1)
-    {
-        return Err(Error::Topology(format!(
-            "heat method needs a manifold mesh: the faces at vertex {v} form {} separate fans \
-             (a bow-tie vertex or inconsistently oriented faces; trimetric::repair fixes both)",
-            conn.fan_count(v)
         )));
     }
     Ok(())
@@ -830,7 +824,7 @@ mod tests {
     }
 
     #[test]
-    fn non_manifold_meshes_and_bad_options_are_rejected() {
+    fn non_manifold_edges_and_bad_options_are_rejected() {
         let p = |x, y, z| Vec3::new(x, y, z);
         let fin = TriMesh::new(
             vec![
@@ -843,25 +837,12 @@ mod tests {
             vec![[0, 1, 2], [1, 0, 3], [0, 1, 4]],
         )
         .unwrap();
-        let bow_tie = TriMesh::new(
-            vec![
-                p(0., 0., 0.),
-                p(1., 0., 0.),
-                p(1., 1., 0.),
-                p(-1., 0., 0.),
-                p(-1., -1., 0.),
-            ],
-            vec![[0, 1, 2], [0, 3, 4]],
-        )
-        .unwrap();
-        for (mesh, needle) in [
-            (&fin, "edge 0-1 is shared by 3 faces"),
-            (&bow_tie, "vertex 0"),
-        ] {
-            let err = HeatSolver::new(mesh, HeatOptions::default()).unwrap_err();
-            assert!(matches!(err, Error::Topology(_)));
-            assert!(err.to_string().contains(needle), "{err}");
-        }
+        let err = HeatSolver::new(&fin, HeatOptions::default()).unwrap_err();
+        assert!(matches!(err, Error::Topology(_)));
+        assert!(
+            err.to_string().contains("edge 0-1 is shared by 3 faces"),
+            "{err}"
+        );
         let sphere = shapes::icosphere(1.0, 1);
         for time_factor in [0.0, -1.0, f64::NAN, f64::INFINITY] {
             let options = HeatOptions {
@@ -873,6 +854,67 @@ mod tests {
                 Err(Error::InvalidInput(_))
             ));
         }
+    }
+
+    /// Every other face of a plane grid turned over: the operators are sums over faces that do
+    /// not depend on the winding, so the field is the same.
+    #[test]
+    fn inconsistent_orientation_gives_the_same_field() {
+        let grid = shapes::plane_grid(20, 20, 1.0, 1.0);
+        let flipped_faces = (grid.faces().iter().enumerate())
+            .map(|(f, &[a, b, c])| if f % 2 == 0 { [a, c, b] } else { [a, b, c] })
+            .collect();
+        let flipped = TriMesh::new(grid.positions().to_vec(), flipped_faces).unwrap();
+        assert!(flipped.connectivity().fan_count(230) > 1);
+        let source = from_vertex(17);
+        let options = HeatOptions::default();
+        let a = heat_distances(&grid, &source, options).unwrap();
+        let b = heat_distances(&flipped, &source, options).unwrap();
+        for (v, (x, y)) in a.as_slice().iter().zip(b.as_slice()).enumerate() {
+            assert!(
+                (x - y).abs() <= 1e-9 * x.max(1e-3),
+                "vertex {v}: {x} vs {y}"
+            );
+        }
+    }
+
+    /// Two unit squares touching at one corner (a bow-tie vertex, as in raw range scans): heat
+    /// crosses at the shared corner, so distances into the second square are the path through
+    /// it, as the exact method gives.
+    #[test]
+    fn heat_crosses_a_bow_tie_vertex_as_paths_do() {
+        let n = 24;
+        let square = shapes::plane_grid(n, n, 1.0, 1.0);
+        let corner = (n + 1) * (n + 1) - 1; // at (0.5, 0.5)
+        let mut positions = square.positions().to_vec();
+        let offset = Vec3::new(1.0, 1.0, 0.0);
+        // The second square's vertices, its corner at (−0.5, −0.5) being the shared one.
+        let second: Vec<u32> = (0..positions.len())
+            .map(|v| {
+                if v == 0 {
+                    corner as u32
+                } else {
+                    positions.push(square.position(v as u32) + offset);
+                    (positions.len() - 1) as u32
+                }
+            })
+            .collect();
+        let mut faces = square.faces().to_vec();
+        faces.extend(square.faces().iter().map(|f| f.map(|v| second[v as usize])));
+        let mesh = TriMesh::new(positions, faces).unwrap();
+        assert_eq!(mesh.connectivity().fan_count(corner as u32), 2);
+        let source = 3 * (n + 1) + 5;
+        let field =
+            heat_distances(&mesh, &from_vertex(source as u32), HeatOptions::default()).unwrap();
+        let (from, pinch) = (mesh.position(source as u32), mesh.position(corner as u32));
+        let mut worst: f64 = 0.0;
+        for &v in &second[1..] {
+            let truth = from.distance(pinch) + pinch.distance(mesh.position(v));
+            let d = field.get(v).expect("reached through the shared corner");
+            worst = worst.max((d - truth).abs() / truth);
+        }
+        eprintln!("bow-tie: max relative error beyond the corner {worst:.4}");
+        assert!(worst < 0.05, "{worst}");
     }
 
     /// Edge-graph Dijkstra: an upper bound of the geodesic distance.
