@@ -821,21 +821,62 @@ fn measure_writes_the_documented_csv_and_json() {
         }
     }
 
-    // A missing landmark is reported, not dropped.
+    // A missing landmark (a known name the file lacks) is reported, not dropped; a name the
+    // file adds is measured.
+    let mut file: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&landmarks).unwrap()).unwrap();
+    let lm = file["landmarks"].as_object_mut().unwrap();
+    let gn = lm.remove("gn").unwrap();
+    lm.insert("chin_mark".into(), gn);
+    let partial = dir.path().join("partial.json");
+    std::fs::write(&partial, serde_json::to_vec(&file).unwrap()).unwrap();
+    let p = partial.to_str().unwrap();
     let o = trimetric(&[
         "measure",
         m,
         "--landmarks",
-        l,
+        p,
         "--json",
         "--pair",
-        "ch_r:xx",
+        "ch_r:gn",
+        "--pair",
+        "ch_r:chin_mark",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["pairs"][0]["status"], "missing");
-    assert_eq!(v["pairs"][0]["missing"][0], "xx");
+    assert_eq!(v["pairs"][0]["missing"][0], "gn");
     assert!(v["pairs"][0]["geodesic"].is_null());
+    assert_eq!(v["pairs"][1]["status"], "ok");
+}
+
+/// A landmark name that is neither a standard one nor in the landmark file is a typo: an
+/// error naming the known names, not a `missing` measurement.
+#[test]
+fn measure_refuses_unknown_landmark_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mesh, landmarks) = synthetic_face(dir.path(), "face", &[]);
+    let out = dir.path().join("m.csv");
+    let (m, l) = (mesh.to_str().unwrap(), landmarks.to_str().unwrap());
+    for extra in [&["--landmarks", l][..], &[]] {
+        let mut args = vec![
+            "measure",
+            m,
+            "--pair",
+            "prn:sm",
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        let o = trimetric(&args);
+        assert!(!o.status.success(), "{args:?}");
+        let err = stderr(&o);
+        assert!(err.starts_with("error: "), "{err}");
+        assert!(err.contains("unknown landmark 'sm'"), "{err}");
+        assert!(err.contains("prn, sn, n"), "{err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(!out.exists());
+    }
 }
 
 #[test]
@@ -1053,4 +1094,421 @@ fn landmarks_find_scale_reports_the_life_size_factor() {
         "{}",
         v["missing"]
     );
+}
+
+/// `--no-shorten` keeps the path as traced down the direction field: on the sample it is
+/// measurably longer than the straightened default (measured: 215.567 against 215.414 from
+/// v100 to v20000), with the same distance. Methods whose paths are never straightened
+/// refuse it.
+#[test]
+fn geodesic_no_shorten_keeps_the_traced_path() {
+    let s = sample();
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "geodesic",
+            s.to_str().unwrap(),
+            "--from",
+            "v100",
+            "--to",
+            "v20000",
+            "--method",
+            "directions",
+            "--json",
+        ];
+        args.extend(extra);
+        let o = trimetric(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let t = &v["targets"][0];
+        (
+            t["distance"].as_f64().unwrap(),
+            t["path_length"].as_f64().unwrap(),
+        )
+    };
+    let (d_short, l_short) = run(&[]);
+    let (d_traced, l_traced) = run(&["--no-shorten"]);
+    assert_eq!(d_short, d_traced);
+    assert!(
+        l_traced > l_short + 0.05,
+        "traced {l_traced} vs straightened {l_short}"
+    );
+    assert!(
+        l_traced < d_traced * 1.06,
+        "traced {l_traced} vs distance {d_traced}"
+    );
+    for method in ["exact", "edge", "refine"] {
+        let o = trimetric(&[
+            "geodesic",
+            s.to_str().unwrap(),
+            "--from",
+            "v1",
+            "--to",
+            "v5",
+            "--method",
+            method,
+            "--no-shorten",
+        ]);
+        assert!(!o.status.success(), "{method}");
+        assert!(
+            stderr(&o).contains("--no-shorten is not used by --method"),
+            "{}",
+            stderr(&o)
+        );
+    }
+}
+
+/// Every output is checked (extension, directory, inputs, the other outputs) before anything
+/// is computed: a failing command writes no file at all.
+#[test]
+fn failing_commands_with_several_outputs_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let (face, lm) = synthetic_face(dir.path(), "face", &[]);
+    let (face, lm) = (face.to_str().unwrap(), lm.to_str().unwrap());
+    let s = sample();
+    let s = s.to_str().unwrap();
+    let written = [
+        "fo.csv", "km.json", "sh1.ply", "sf.ply", "sy.json", "f.csv", "p.json", "same.csv",
+        "cu.csv", "rg.json",
+    ];
+    let cases: Vec<(Vec<String>, Vec<&str>)> = vec![
+        (
+            vec!["geodesic", s, "--from", "v1", "--to", "v5"]
+                .into_iter()
+                .map(String::from)
+                .chain(["--field-out".into(), d("fo.csv")])
+                .chain(["--path-out".into(), d("nodir/p.json")])
+                .collect(),
+            vec!["nodir", "does not exist", "--path-out"],
+        ),
+        (
+            vec!["krige", "surface", s, "--region", "ball:45,-35,40,30"]
+                .into_iter()
+                .map(String::from)
+                .chain(["-o".into(), d("km.json")])
+                .chain(["--mesh-out".into(), d("region.txt")])
+                .collect(),
+            vec!["region.txt", "--mesh-out", ".ply, .obj, .stl or .off"],
+        ),
+        (
+            vec!["shape".into(), "torus".into(), "-o".into(), d("sh1.ply")]
+                .into_iter()
+                .chain(["--truth-out".into(), d("nodir/t.csv")])
+                .collect(),
+            vec!["nodir", "does not exist"],
+        ),
+        (
+            vec!["shape".into(), "face".into(), "-o".into(), d("sf.ply")]
+                .into_iter()
+                .chain(["--landmarks-out".into(), d("nodir/l.json")])
+                .collect(),
+            vec!["nodir", "does not exist"],
+        ),
+        (
+            vec!["symmetry", face, "--landmarks", lm]
+                .into_iter()
+                .map(String::from)
+                .chain(["-o".into(), d("sy.json")])
+                .chain(["--map-out".into(), d("nodir/m.ply")])
+                .collect(),
+            vec!["nodir", "does not exist"],
+        ),
+        (
+            vec!["geodesic", s, "--from", "v1"]
+                .into_iter()
+                .map(String::from)
+                .chain(["--field-out".into(), d("f.csv")])
+                .chain(["--path-out".into(), d("p.json")])
+                .collect(),
+            vec!["--path-out needs at least one --to"],
+        ),
+        (
+            vec!["geodesic", s, "--from", "v1", "--to", "v5"]
+                .into_iter()
+                .map(String::from)
+                .chain(["--field-out".into(), d("f.csv")])
+                .chain(["--path-out".into(), d("p.txt")])
+                .collect(),
+            vec!["p.txt", "--path-out", ".json, .obj or .csv"],
+        ),
+        (
+            vec!["curvature".into(), face.into(), "-o".into(), d("cu.txt")],
+            vec!["cu.txt", ".csv or .ply"],
+        ),
+        (
+            vec![
+                "regions".into(),
+                face.into(),
+                "-o".into(),
+                d("nodir/rg.json"),
+            ],
+            vec!["nodir", "does not exist"],
+        ),
+        (
+            vec!["geodesic".into(), face.into(), "--from".into(), "v1".into()]
+                .into_iter()
+                .chain(["--field-out".into(), face.into()])
+                .collect(),
+            vec!["refusing to overwrite the input"],
+        ),
+    ];
+    for (args, needles) in &cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = trimetric(&args);
+        assert!(!o.status.success(), "{args:?}");
+        let err = stderr(&o);
+        assert!(err.starts_with("error: "), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        for n in needles {
+            assert!(err.contains(n), "{args:?}: {err} lacks {n}");
+        }
+        for f in written {
+            assert!(!dir.path().join(f).exists(), "{args:?} wrote {f}");
+        }
+    }
+}
+
+/// Two outputs of one command naming the same file are refused (also spelled differently),
+/// by every command with several outputs.
+#[test]
+fn two_outputs_to_the_same_file_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let (face, lm) = synthetic_face(dir.path(), "face", &[]);
+    let (face, lm) = (face.to_str().unwrap(), lm.to_str().unwrap());
+    let same = dir.path().join("same.csv");
+    let same = same.to_str().unwrap();
+    let other = format!("{}/./same.csv", dir.path().display());
+    let ply = dir.path().join("same.ply");
+    let ply = ply.to_str().unwrap();
+    let json = dir.path().join("same.json");
+    let json = json.to_str().unwrap();
+    let cases: Vec<Vec<&str>> = vec![
+        vec![
+            "geodesic",
+            face,
+            "--from",
+            "v1",
+            "--to",
+            "v5",
+            "--field-out",
+            same,
+            "--path-out",
+            same,
+        ],
+        vec![
+            "geodesic",
+            face,
+            "--from",
+            "v1",
+            "--to",
+            "v5",
+            "--field-out",
+            same,
+            "--path-out",
+            &other,
+        ],
+        vec![
+            "krige",
+            "surface",
+            face,
+            "--region",
+            "geodesic:v1,5",
+            "-o",
+            json,
+            "--mesh-out",
+            json,
+        ],
+        vec!["shape", "face", "-o", ply, "--landmarks-out", ply],
+        vec![
+            "symmetry",
+            face,
+            "--landmarks",
+            lm,
+            "-o",
+            json,
+            "--map-out",
+            json,
+        ],
+    ];
+    for args in cases {
+        let o = trimetric(&args);
+        assert!(!o.status.success(), "{args:?}");
+        let err = stderr(&o);
+        assert!(
+            err.contains("two outputs to the same file"),
+            "{args:?}: {err}"
+        );
+        for f in [same, ply, json] {
+            assert!(!Path::new(f).exists(), "{args:?} wrote {f}");
+        }
+    }
+}
+
+/// Values out of range and options the chosen method does not use are errors, not clamped
+/// or silently ignored.
+#[test]
+fn out_of_range_and_unused_method_options_are_refused() {
+    let s = sample();
+    let s = s.to_str().unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["geodesic", s, "--from", "v1", "--rings", "5"], "1..=3"),
+        (vec!["geodesic", s, "--from", "v1", "--rings", "0"], "1..=3"),
+        (
+            vec!["geodesic", s, "--from", "v1", "--directions", "0"],
+            "at least 1",
+        ),
+        (
+            vec!["geodesic", s, "--from", "v1", "--exact-start=-2"],
+            ">= 0",
+        ),
+        (
+            vec![
+                "geodesic",
+                s,
+                "--from",
+                "v1",
+                "--method",
+                "heat",
+                "--time-factor",
+                "0",
+            ],
+            "positive",
+        ),
+        (
+            vec![
+                "geodesic",
+                s,
+                "--from",
+                "v1",
+                "--method",
+                "refine",
+                "--steiner",
+                "0",
+            ],
+            "at least 1",
+        ),
+        (
+            vec![
+                "geodesic", s, "--from", "v1", "--method", "exact", "--rings", "2",
+            ],
+            "--rings is not used by --method exact",
+        ),
+        (
+            vec![
+                "geodesic",
+                s,
+                "--from",
+                "v1",
+                "--method",
+                "heat",
+                "--exact-start",
+                "3",
+            ],
+            "--exact-start is not used by --method heat",
+        ),
+        (
+            vec!["geodesic", s, "--from", "v1", "--steiner", "2"],
+            "--steiner is not used by --method directions",
+        ),
+        (
+            vec!["geodesic", s, "--from", "v1", "--boundary", "neumann"],
+            "--boundary is not used by --method directions",
+        ),
+        (
+            vec!["curvature", s, "--method", "quadric", "--degree", "3"],
+            "--degree is not used by --method quadric",
+        ),
+        (
+            vec!["curvature", s, "--method", "taubin", "--radius", "5"],
+            "--radius is not used by --method taubin",
+        ),
+        (
+            vec!["curvature", s, "--method", "cotan", "--angles", "5"],
+            "--angles is not used by --method cotan",
+        ),
+        (
+            vec!["curvature", s, "--method", "jet", "--degree", "5"],
+            "2..=4",
+        ),
+        (vec!["curvature", s, "--degree", "7"], "2..=5"),
+        (vec!["curvature", s, "--rings", "0"], "1..=10"),
+        (
+            vec!["regions", s, "--method", "rusinkiewicz", "--rings", "2"],
+            "--rings is not used by --method rusinkiewicz",
+        ),
+    ];
+    for (args, needle) in cases {
+        let o = trimetric(&args);
+        assert!(!o.status.success(), "{args:?}");
+        let err = stderr(&o);
+        assert!(err.starts_with("error: "), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}
+
+/// A vertex no face uses and a vertex past the end get messages saying which.
+#[test]
+fn geodesic_says_whether_a_vertex_is_unused_or_missing() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = dir.path().join("unused.obj");
+    std::fs::write(&mesh, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 5 5\nf 1 2 3\n").unwrap();
+    let m = mesh.to_str().unwrap();
+    let o = trimetric(&["geodesic", m, "--from", "v0", "--to", "v3"]);
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(err.contains("vertex 3 is used by no face"), "{err}");
+    assert!(err.contains("--to"), "{err}");
+    assert!(!err.contains("Vertex("), "{err}");
+    let o = trimetric(&["geodesic", m, "--from", "v4"]);
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(
+        err.contains("vertex 4 does not exist (the mesh has 4 vertices"),
+        "{err}"
+    );
+    if let Some(range_map) = shared("faces/pymeshlab_face000_rangemap.ply") {
+        let o = trimetric(&["geodesic", range_map.to_str().unwrap(), "--from", "v369"]);
+        assert!(!o.status.success());
+        assert!(
+            stderr(&o).contains("vertex 369 is used by no face"),
+            "{}",
+            stderr(&o)
+        );
+    }
+}
+
+/// `plane_source` says where the mirror plane came from: the automatic landmarks' own
+/// registration, the landmark file's plane, or a plane fitted to the file's landmarks.
+#[test]
+fn symmetry_plane_source_names_where_the_plane_came_from() {
+    let dir = tempfile::tempdir().unwrap();
+    let (face, lm) = synthetic_face(dir.path(), "face", &[]);
+    let mut file: serde_json::Value = serde_json::from_slice(&std::fs::read(&lm).unwrap()).unwrap();
+    let no_plane = dir.path().join("no_plane.json");
+    file.as_object_mut().unwrap().remove("symmetry_plane");
+    std::fs::write(&no_plane, serde_json::to_vec(&file).unwrap()).unwrap();
+    let with_plane = dir.path().join("with_plane.json");
+    let plane = serde_json::json!({"point": [0.0, 0.0, 0.0], "normal": [1.0, 0.0, 0.0]});
+    file["symmetry_plane"] = plane;
+    std::fs::write(&with_plane, serde_json::to_vec(&file).unwrap()).unwrap();
+    let f = face.to_str().unwrap();
+    for (extra, expected) in [
+        (vec![], "automatic landmarks (mirror registration)"),
+        (
+            vec!["--landmarks", with_plane.to_str().unwrap()],
+            "landmarks file",
+        ),
+        (
+            vec!["--landmarks", no_plane.to_str().unwrap()],
+            "fitted to the landmarks",
+        ),
+    ] {
+        let mut args = vec!["symmetry", f, "--json", "--method", "edge"];
+        args.extend(&extra);
+        let o = trimetric(&args);
+        assert!(o.status.success(), "{extra:?}: {}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(v["plane_source"], expected, "{extra:?}");
+    }
 }

@@ -193,12 +193,14 @@ pub struct CurvatureEstimatorArgs {
     /// Curvature estimator.
     #[arg(long, value_enum, default_value_t = CurvatureMethod::SectionsFit)]
     pub method: CurvatureMethod,
-    /// Neighbourhood: ring cluster of this order (sections default 3, quadric and jet 2;
-    /// sections-fit default: a radius adapted to the mesh's noise).
-    #[arg(long, conflicts_with = "radius")]
+    /// Neighbourhood (not rusinkiewicz, taubin, cotan): ring cluster of this order, 1..=10
+    /// (sections default 3, quadric and jet 2; sections-fit default: a radius adapted to the
+    /// mesh's noise).
+    #[arg(long, conflicts_with = "radius", value_parser = clap::value_parser!(u8).range(1..=10))]
     pub rings: Option<u8>,
-    /// Neighbourhood: ball of this radius, in the mesh's units.
-    #[arg(long)]
+    /// Neighbourhood (not rusinkiewicz, taubin, cotan): ball of this radius, in the mesh's
+    /// units (> 0).
+    #[arg(long, value_parser = positive)]
     pub radius: Option<f64>,
 }
 
@@ -208,12 +210,13 @@ pub struct CurvatureArgs {
     pub mesh: PathBuf,
     #[command(flatten)]
     pub estimator: CurvatureEstimatorArgs,
-    /// Polynomial degree of the fits (sections 2..5, default 2; sections-fit default 4; jet
-    /// 2..4, default 2).
-    #[arg(long)]
+    /// Polynomial degree of the fits (sections and sections-fit 2..=5, default 2 and 4; jet
+    /// 2..=4, default 2; not used by the other methods).
+    #[arg(long, value_parser = clap::value_parser!(u8).range(2..=5))]
     pub degree: Option<u8>,
-    /// Number of cutting planes over [0, π) (sections default 36, sections-fit 18).
-    #[arg(long)]
+    /// Number of cutting planes over [0, π), at least 3 (sections default 36, sections-fit
+    /// 18; not used by the other methods).
+    #[arg(long, value_parser = clap::value_parser!(u16).range(3..))]
     pub angles: Option<u16>,
     /// Curvatures below this magnitude count as flat (default: 0.5 / bounding-box diagonal).
     #[arg(long)]
@@ -375,25 +378,29 @@ pub struct GeodesicArgs {
     /// Method.
     #[arg(long, value_enum, default_value_t = GeodesicMethod::Directions)]
     pub method: GeodesicMethod,
-    /// Directions method: order of the ring cluster (1..3).
-    #[arg(long, default_value_t = 2)]
-    pub rings: u8,
-    /// Directions method: directions per cluster edge (default: the continuous limit).
-    #[arg(long)]
+    /// Directions method: order of the ring cluster, 1..=3 (default 2).
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u8).range(1..=3))]
+    pub rings: Option<u8>,
+    /// Directions method: directions per cluster edge, at least 1 (default: the continuous
+    /// limit).
+    #[arg(long, value_name = "N", value_parser = at_least_one)]
     pub directions: Option<u32>,
-    /// Heat method: diffusion time in units of the squared mean edge length.
-    #[arg(long, default_value_t = 1.0)]
-    pub time_factor: f64,
-    /// Heat method: boundary condition of the heat flow.
-    #[arg(long, value_enum, default_value_t = HeatBoundary::Average)]
-    pub boundary: HeatBoundary,
+    /// Heat method: diffusion time in units of the squared mean edge length, > 0 (default 1).
+    #[arg(long, value_name = "F", value_parser = positive)]
+    pub time_factor: Option<f64>,
+    /// Heat method: boundary condition of the heat flow (default average).
+    #[arg(long, value_enum)]
+    pub boundary: Option<HeatBoundary>,
+    /// Heat method: the triangles its operators are built on (default intrinsic-delaunay).
+    #[arg(long, value_enum)]
+    pub laplacian: Option<HeatLaplacian>,
     /// Directions method: start from the exact distance within this many mean edge lengths of
-    /// the sources (0: the paper's start from the sources alone).
-    #[arg(long, default_value_t = 6.0)]
-    pub exact_start: f64,
-    /// Refine method: Steiner points per edge.
-    #[arg(long, default_value_t = 3)]
-    pub steiner: u32,
+    /// the sources, >= 0 (default 6; 0: the paper's start from the sources alone).
+    #[arg(long, value_name = "E", value_parser = non_negative, allow_hyphen_values = true)]
+    pub exact_start: Option<f64>,
+    /// Refine method: Steiner points per edge, at least 1 (default 3).
+    #[arg(long, value_name = "N", value_parser = at_least_one)]
+    pub steiner: Option<u32>,
     /// Write the distance field: .ply (vertex property `distance`) or .csv (`vertex,distance`).
     #[arg(long)]
     pub field_out: Option<PathBuf>,
@@ -423,6 +430,16 @@ pub enum GeodesicMethod {
     Heat,
 }
 
+/// The triangles of the heat method's operators.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum HeatLaplacian {
+    /// The mesh's intrinsic Delaunay triangulation (robust on scans with slivers).
+    IntrinsicDelaunay,
+    /// The mesh's own triangles (the plain cotangent Laplacian).
+    Mesh,
+}
+
+/// Boundary condition of the heat method.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum HeatBoundary {
     /// Zero flux across the boundary.
@@ -549,4 +566,31 @@ pub struct KrigeSurfaceArgs {
     /// Print a JSON object instead of text.
     #[arg(long)]
     pub json: bool,
+}
+
+/// A number > 0 and finite (for `value_parser`).
+fn positive(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(x) if x > 0.0 && x.is_finite() => Ok(x),
+        Ok(_) => Err("must be a positive finite number".into()),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+/// A number >= 0 and finite (for `value_parser`).
+fn non_negative(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(x) if x >= 0.0 && x.is_finite() => Ok(x),
+        Ok(_) => Err("must be a finite number >= 0".into()),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+/// A whole number >= 1 (for `value_parser`).
+fn at_least_one(text: &str) -> Result<u32, String> {
+    match text.trim().parse::<u32>() {
+        Ok(n) if n >= 1 => Ok(n),
+        Ok(_) => Err("must be at least 1".into()),
+        Err(e) => Err(e.to_string()),
+    }
 }

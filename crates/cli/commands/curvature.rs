@@ -5,6 +5,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{bail, Result};
+use clap::ValueEnum;
 use serde_json::json;
 use trimetric::curvature::{
     self, default_flat_threshold, export, Class, CurvatureField, Flags, JetOptions, Method,
@@ -13,6 +14,7 @@ use trimetric::curvature::{
 use trimetric::io;
 use trimetric::TriMesh;
 
+use super::Output;
 use crate::cli::{CurvatureArgs, CurvatureEstimatorArgs, CurvatureMethod};
 use crate::output;
 use crate::progress::Steps;
@@ -21,12 +23,15 @@ use crate::progress::Steps;
 const PERCENTILES: [f64; 7] = [1.0, 5.0, 25.0, 50.0, 75.0, 95.0, 99.0];
 
 pub fn run(args: CurvatureArgs, mut steps: Steps) -> Result<()> {
-    if let Some(out) = &args.output {
-        io::atomic::refuse_overwrite(out, &[&args.mesh])?;
-        output_kind(out)?;
-    }
-    let (mesh, _, _) = super::read(&args.mesh, &mut steps)?;
     let method = method(&args)?;
+    let outputs = super::given([args.output.as_deref().map(|path| Output {
+        flag: "-o",
+        path,
+        what: "curvature",
+        extensions: &["csv", "ply"],
+    })]);
+    super::check_outputs(&outputs, &[&args.mesh])?;
+    let (mesh, _, _) = super::read(&args.mesh, &mut steps)?;
     let flat = match args.flat {
         Some(t) if t >= 0.0 && t.is_finite() => t,
         Some(t) => bail!("--flat must be a non-negative number, got {t}"),
@@ -39,11 +44,8 @@ pub fn run(args: CurvatureArgs, mut steps: Steps) -> Result<()> {
     let field = field?;
     let seconds = started.elapsed().as_secs_f64();
     if let Some(out) = &args.output {
-        steps
-            .run(&format!("writing {}", out.display()), || {
-                write(out, &mesh, &field, flat)
-            })
-            .0?;
+        let bytes = file_bytes(out, &mesh, &field, flat)?;
+        super::write_all(&[(out, bytes)], &mut steps)?;
     }
     drop(steps);
     let summary = summary(&method, &field, flat, seconds);
@@ -64,15 +66,49 @@ pub(super) fn method_from(
     degree: Option<u8>,
     angles: Option<u16>,
 ) -> Result<Method> {
+    use CurvatureMethod::{Jet, Quadric, Sections, SectionsFit};
     let kind = estimator.method;
     let neighbourhood = match (estimator.rings, estimator.radius) {
         (Some(k), _) => Some(Neighbourhood::Rings(k)),
         (_, Some(r)) => Some(Neighbourhood::Radius(r)),
         _ => None,
     };
+    // Options the chosen method does not use are refused, not silently ignored.
+    let options: [(&str, bool, &[CurvatureMethod]); 4] = [
+        (
+            "--rings",
+            estimator.rings.is_some(),
+            &[Sections, SectionsFit, Quadric, Jet],
+        ),
+        (
+            "--radius",
+            estimator.radius.is_some(),
+            &[Sections, SectionsFit, Quadric, Jet],
+        ),
+        ("--degree", degree.is_some(), &[Sections, SectionsFit, Jet]),
+        ("--angles", angles.is_some(), &[Sections, SectionsFit]),
+    ];
+    for (flag, given, methods) in options {
+        if given && !methods.contains(&kind) {
+            let names: Vec<String> = methods.iter().map(|m| method_name(*m)).collect();
+            bail!(
+                "{flag} is not used by --method {}; it works with --method {}",
+                method_name(kind),
+                names.join(", ")
+            );
+        }
+    }
     if let Some(d) = degree {
-        if !(2..=curvature::MAX_DEGREE).contains(&d) {
-            bail!("--degree must be 2..={}, got {d}", curvature::MAX_DEGREE);
+        let max = if kind == Jet {
+            4
+        } else {
+            curvature::MAX_DEGREE
+        };
+        if !(2..=max).contains(&d) {
+            bail!(
+                "--degree must be 2..={max} for --method {}, got {d}",
+                method_name(kind)
+            );
         }
     }
     if angles.is_some_and(|a| a < 3) {
@@ -118,6 +154,13 @@ pub(super) fn method_from(
     })
 }
 
+/// The method as it is spelled on the command line.
+fn method_name(method: CurvatureMethod) -> String {
+    method
+        .to_possible_value()
+        .map_or_else(|| format!("{method:?}"), |v| v.get_name().to_string())
+}
+
 /// The two kinds of curvature file.
 enum OutputKind {
     Csv,
@@ -136,21 +179,21 @@ fn output_kind(path: &Path) -> Result<OutputKind> {
     }
 }
 
-fn write(path: &Path, mesh: &TriMesh, field: &CurvatureField, flat: f64) -> Result<()> {
-    match output_kind(path)? {
-        OutputKind::Ply => io::write(
-            path,
+/// The per-vertex values as the file `path` asks for: PLY (binary) or CSV.
+fn file_bytes(path: &Path, mesh: &TriMesh, field: &CurvatureField, flat: f64) -> Result<Vec<u8>> {
+    Ok(match output_kind(path)? {
+        OutputKind::Ply => io::to_bytes(
             mesh,
             &export::vertex_attributes(field, flat),
+            io::Format::Ply,
             io::Encoding::Binary,
         )?,
-        OutputKind::Csv => io::csv::write_with_text(
-            path,
+        OutputKind::Csv => io::csv::to_string_with_text(
             &export::numeric_columns(field),
             &export::text_columns(field, flat),
-        )?,
-    }
-    Ok(())
+        )?
+        .into_bytes(),
+    })
 }
 
 /// The JSON summary (also the source of the text report).

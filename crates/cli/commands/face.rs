@@ -49,14 +49,3 @@ pub fn geodesic_method(method: GeodesicMethod) -> Method {
         GeodesicMethod::Refine => Method::Refine { steiner: 3 },
     }
 }
-
-/// Refuses outputs that would overwrite the inputs or each other.
-pub fn check_outputs(outputs: &[&Path], inputs: &[&Path]) -> Result<()> {
-    for out in outputs {
-        trimetric::io::atomic::refuse_overwrite(out, inputs)?;
-    }
-    if outputs.len() == 2 && outputs[0] == outputs[1] {
-        anyhow::bail!("{}: two outputs to the same file", outputs[0].display());
-    }
-    Ok(())
-}

@@ -5,6 +5,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
+use clap::ValueEnum;
 use serde::Serialize;
 use serde_json::json;
 use trimetric::geodesic::directions::DirectionOptions;
@@ -14,9 +15,13 @@ use trimetric::io::{self, ScalarProperty, VertexAttributes};
 use trimetric::spatial::SurfaceIndex;
 use trimetric::{SurfacePoint, TriMesh, Vec3};
 
-use crate::cli::{GeodesicArgs, GeodesicMethod, HeatBoundary};
+use super::Output;
+use crate::cli::{GeodesicArgs, GeodesicMethod, HeatBoundary, HeatLaplacian};
 use crate::output;
 use crate::progress::Steps;
+
+/// Steiner points per edge of the refine method by default.
+const DEFAULT_STEINER: u32 = 3;
 
 /// A point as the user gave it and where it landed on the surface.
 #[derive(Serialize)]
@@ -35,36 +40,62 @@ struct TargetJson {
 }
 
 pub fn run(args: GeodesicArgs, mut steps: Steps) -> Result<()> {
-    let outputs: Vec<&Path> = [&args.field_out, &args.path_out]
-        .into_iter()
-        .flatten()
-        .map(|p| p.as_path())
-        .collect();
-    for out in &outputs {
-        io::atomic::refuse_overwrite(out, &[&args.mesh])?;
+    check_method_options(&args)?;
+    let method = method(&args);
+    let outputs = super::given([
+        args.field_out.as_deref().map(|path| Output {
+            flag: "--field-out",
+            path,
+            what: "the distance field",
+            extensions: &["ply", "csv"],
+        }),
+        args.path_out.as_deref().map(|path| Output {
+            flag: "--path-out",
+            path,
+            what: "the paths",
+            extensions: &["json", "obj", "csv"],
+        }),
+    ]);
+    super::check_outputs(&outputs, &[&args.mesh])?;
+    if args.path_out.is_some() && args.to.is_empty() {
+        bail!("--path-out needs at least one --to target");
     }
     let (mesh, _, _) = super::read(&args.mesh, &mut steps)?;
     let mut index = None;
-    let mut resolve = |s: &str| parse_point(&mesh, &mut index, s);
+    let mut resolve =
+        |flag: &str, s: &str| parse_point(&mesh, &mut index, s).with_context(|| flag.to_string());
     let sources: Vec<SurfacePoint> = args
         .from
         .iter()
-        .map(|s| resolve(s))
+        .map(|s| resolve("--from", s))
         .collect::<Result<_>>()?;
-    let targets: Vec<SurfacePoint> = args.to.iter().map(|s| resolve(s)).collect::<Result<_>>()?;
-    let method = method(&args);
+    let targets: Vec<SurfacePoint> = args
+        .to
+        .iter()
+        .map(|s| resolve("--to", s))
+        .collect::<Result<_>>()?;
     let started = Instant::now();
     let (result, _) = steps.run("computing geodesics", || {
-        geodesic::solve(&mesh, &method, &sources, &targets)
+        if args.no_shorten {
+            geodesic::solve_unshortened(&mesh, &method, &sources, &targets)
+        } else {
+            geodesic::solve(&mesh, &method, &sources, &targets)
+        }
     });
     let g = result?;
     let seconds = started.elapsed().as_secs_f64();
+    // Build every output before writing any, so a failure writes nothing.
+    let mut files: Vec<(&Path, Vec<u8>)> = Vec::new();
     if let Some(path) = &args.field_out {
-        write_field(path, &mesh, &g, &mut steps)?;
+        files.push((path, field_bytes(path, &mesh, &g)?));
     }
     if let Some(path) = &args.path_out {
-        write_paths(path, &mesh, &g.paths, &args.to)?;
+        files.push((
+            path,
+            paths_text(path, &mesh, &g.paths, &args.to)?.into_bytes(),
+        ));
     }
+    super::write_all(&files, &mut steps)?;
     drop(steps);
     let point_json = |input: &str, p: SurfacePoint| PointJson {
         input: input.to_string(),
@@ -138,25 +169,69 @@ pub fn run(args: GeodesicArgs, mut steps: Steps) -> Result<()> {
     output::print(&s)
 }
 
+/// Refuses options that the chosen method does not use (they would be silently ignored).
+fn check_method_options(args: &GeodesicArgs) -> Result<()> {
+    use GeodesicMethod::{Directions, Heat, Refine};
+    let options: [(&str, bool, &[GeodesicMethod]); 8] = [
+        ("--rings", args.rings.is_some(), &[Directions]),
+        ("--directions", args.directions.is_some(), &[Directions]),
+        ("--exact-start", args.exact_start.is_some(), &[Directions]),
+        ("--time-factor", args.time_factor.is_some(), &[Heat]),
+        ("--boundary", args.boundary.is_some(), &[Heat]),
+        ("--laplacian", args.laplacian.is_some(), &[Heat]),
+        ("--steiner", args.steiner.is_some(), &[Refine]),
+        // Edge and refine paths are never straightened, exact paths are geodesics already.
+        ("--no-shorten", args.no_shorten, &[Directions, Heat]),
+    ];
+    for (flag, given, methods) in options {
+        if given && !methods.contains(&args.method) {
+            let names: Vec<String> = methods.iter().map(|m| method_name(*m)).collect();
+            bail!(
+                "{flag} is not used by --method {}; it works with --method {}",
+                method_name(args.method),
+                names.join(" and ")
+            );
+        }
+    }
+    Ok(())
+}
+
+/// The method as it is spelled on the command line.
+fn method_name(method: GeodesicMethod) -> String {
+    method
+        .to_possible_value()
+        .map_or_else(|| format!("{method:?}"), |v| v.get_name().to_string())
+}
+
 fn method(args: &GeodesicArgs) -> Method {
     match args.method {
         GeodesicMethod::Edge => Method::Edge,
-        GeodesicMethod::Directions => Method::Directions(DirectionOptions {
-            rings: args.rings,
-            directions_per_edge: args.directions,
-            exact_start: args.exact_start,
-        }),
+        GeodesicMethod::Directions => {
+            let d = DirectionOptions::default();
+            Method::Directions(DirectionOptions {
+                rings: args.rings.unwrap_or(d.rings),
+                directions_per_edge: args.directions.or(d.directions_per_edge),
+                exact_start: args.exact_start.unwrap_or(d.exact_start),
+            })
+        }
         GeodesicMethod::Exact => Method::Exact,
-        GeodesicMethod::Heat => Method::Heat(HeatOptions {
-            time_factor: args.time_factor,
-            boundary: match args.boundary {
-                HeatBoundary::Neumann => Boundary::Neumann,
-                HeatBoundary::Dirichlet => Boundary::Dirichlet,
-                HeatBoundary::Average => Boundary::Average,
-            },
-        }),
+        GeodesicMethod::Heat => {
+            let d = HeatOptions::default();
+            Method::Heat(HeatOptions {
+                time_factor: args.time_factor.unwrap_or(d.time_factor),
+                boundary: match args.boundary {
+                    Some(HeatBoundary::Neumann) => Boundary::Neumann,
+                    Some(HeatBoundary::Dirichlet) => Boundary::Dirichlet,
+                    Some(HeatBoundary::Average) => Boundary::Average,
+                    None => d.boundary,
+                },
+                intrinsic_delaunay: args.laplacian.map_or(d.intrinsic_delaunay, |l| {
+                    l == HeatLaplacian::IntrinsicDelaunay
+                }),
+            })
+        }
         GeodesicMethod::Refine => Method::Refine {
-            steiner: args.steiner,
+            steiner: args.steiner.unwrap_or(DEFAULT_STEINER),
         },
     }
 }
@@ -172,8 +247,15 @@ pub(super) fn parse_point(
     if let Ok(v) = digits.parse::<u32>() {
         if v as usize >= mesh.vertex_count() {
             bail!(
-                "point '{text}': vertex {v} does not exist (the mesh has {} vertices)",
-                mesh.vertex_count()
+                "point '{text}': vertex {v} does not exist (the mesh has {} vertices, 0..={})",
+                mesh.vertex_count(),
+                mesh.vertex_count().saturating_sub(1)
+            );
+        }
+        if mesh.connectivity().is_unused_vertex(v) {
+            bail!(
+                "point '{text}': vertex {v} is used by no face, so it is not on the surface; \
+                 give a vertex of a face or coordinates x,y,z"
             );
         }
         return Ok(SurfacePoint::Vertex(v));
@@ -194,32 +276,28 @@ pub(super) fn parse_point(
     Ok(hit.surface_point(mesh, 1e-9))
 }
 
-fn write_field(path: &Path, mesh: &TriMesh, g: &Geodesics, steps: &mut Steps) -> Result<()> {
+/// The distance field as the file `path` asks for: PLY (binary) or CSV.
+fn field_bytes(path: &Path, mesh: &TriMesh, g: &Geodesics) -> Result<Vec<u8>> {
     let distance = ScalarProperty {
         name: "distance".into(),
         values: g.field.to_nan_for_unreachable(),
     };
-    match io::Format::from_path(path) {
+    Ok(match io::Format::from_path(path) {
         Some(io::Format::Ply) => {
             let attributes = VertexAttributes {
                 colors: Some(colormap(&distance.values)),
                 scalars: vec![distance],
             };
-            steps
-                .run("writing the field", || {
-                    io::write(path, mesh, &attributes, io::Encoding::Binary)
-                })
-                .0?;
+            io::to_bytes(mesh, &attributes, io::Format::Ply, io::Encoding::Binary)?
         }
         _ if path
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("csv")) =>
         {
-            io::csv::write(path, &[distance])?
+            io::csv::to_string(&[distance])?.into_bytes()
         }
         _ => bail!("{}: the field is written as .ply or .csv", path.display()),
-    }
-    Ok(())
+    })
 }
 
 /// Blue (near) to red (far) colours for viewers; unreachable vertices grey.
@@ -241,12 +319,13 @@ fn colormap(values: &[f64]) -> Vec<[u8; 3]> {
         .collect()
 }
 
-fn write_paths(
+/// The paths as the file `path` asks for: JSON, OBJ polylines or CSV.
+fn paths_text(
     path: &Path,
     mesh: &TriMesh,
     paths: &[Option<SurfacePath>],
     names: &[String],
-) -> Result<()> {
+) -> Result<String> {
     if paths.is_empty() {
         bail!("--path-out needs at least one --to target");
     }
@@ -312,6 +391,5 @@ fn write_paths(
             path.display()
         ),
     };
-    io::atomic::write(path, text.as_bytes())?;
-    Ok(())
+    Ok(text)
 }

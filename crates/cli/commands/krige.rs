@@ -6,13 +6,14 @@ use std::path::Path;
 
 use anyhow::{bail, Context, Result};
 use serde_json::json;
-use trimetric::io::{self, VertexAttributes};
+use trimetric::io::VertexAttributes;
 use trimetric::kriging::surface::{fit_region, Region, SurfaceOptions};
 use trimetric::kriging::{
     fit, Bounds, FitOptions, Kriging, MultistartOptions, Nugget, Search, Table, Theta,
 };
 use trimetric::{SurfacePoint, Vec3};
 
+use super::Output;
 use crate::cli::{
     KrigeArgs, KrigeCommand, KrigeFitArgs, KrigePredictArgs, KrigeSearch, KrigeSurfaceArgs,
 };
@@ -28,7 +29,7 @@ pub fn run(args: KrigeArgs, steps: Steps) -> Result<()> {
 }
 
 fn run_fit(args: KrigeFitArgs, mut steps: Steps) -> Result<()> {
-    io::atomic::refuse_overwrite(&args.out, &[&args.data])?;
+    super::check_outputs(&[model_output(&args.out)], &[&args.data])?;
     let table = Table::read(&args.data)?;
     let target = match &args.output_column {
         Some(name) => table.column(name).with_context(|| {
@@ -50,7 +51,10 @@ fn run_fit(args: KrigeFitArgs, mut steps: Steps) -> Result<()> {
     let mut fitted = result?;
     let names = inputs.iter().map(|&i| table.names[i].clone()).collect();
     fitted.model.set_names(names, table.names[target].clone())?;
-    fitted.model.save(&args.out)?;
+    super::write_all(
+        &[(&args.out, fitted.model.to_json().into_bytes())],
+        &mut steps,
+    )?;
     drop(steps);
     let f = fitted.model.file();
     let r = &fitted.report;
@@ -98,6 +102,16 @@ fn run_fit(args: KrigeFitArgs, mut steps: Steps) -> Result<()> {
     }
     writeln!(s, "wrote {}", args.out.display())?;
     output::print(&s)
+}
+
+/// A kriging model file (`-o`).
+fn model_output(path: &Path) -> Output<'_> {
+    Output {
+        flag: "-o",
+        path,
+        what: "the model (JSON)",
+        extensions: &["json"],
+    }
 }
 
 /// The library's options from the command line.
@@ -159,7 +173,13 @@ fn numbers(text: &str) -> Result<Vec<f64>> {
 }
 
 fn run_predict(args: KrigePredictArgs, mut steps: Steps) -> Result<()> {
-    io::atomic::refuse_overwrite(&args.out, &[&args.model, &args.points])?;
+    let output = Output {
+        flag: "-o",
+        path: &args.out,
+        what: "the predictions",
+        extensions: &["csv"],
+    };
+    super::check_outputs(&[output], &[&args.model, &args.points])?;
     let model = Kriging::load(&args.model)?;
     let table = Table::read(&args.points)?;
     let columns = input_columns(&model, &table, &args.points)?;
@@ -204,7 +224,7 @@ fn run_predict(args: KrigePredictArgs, mut steps: Steps) -> Result<()> {
         names: header,
         rows,
     };
-    io::atomic::write(&args.out, out.to_csv().as_bytes())?;
+    super::write_all(&[(&args.out, out.to_csv().into_bytes())], &mut steps)?;
     drop(steps);
     output::print(&format!(
         "wrote {} ({} points)\n",
@@ -246,10 +266,13 @@ fn run_surface(args: KrigeSurfaceArgs, mut steps: Steps) -> Result<()> {
             .map(|(file, _)| file)
     });
     inputs.extend(region_file.map(Path::new));
-    io::atomic::refuse_overwrite(&args.out, &inputs)?;
-    if let Some(m) = &args.mesh_out {
-        io::atomic::refuse_overwrite(m, &inputs)?;
-    }
+    let outputs = super::given([
+        Some(model_output(&args.out)),
+        args.mesh_out
+            .as_deref()
+            .map(|m| Output::mesh("--mesh-out", m)),
+    ]);
+    super::check_outputs(&outputs, &inputs)?;
     let (mesh, _, _) = super::read(&args.mesh, &mut steps)?;
     let region = parse_region(&mesh, &args.region)?;
     let vertices = region.vertices(&mesh)?;
@@ -264,21 +287,14 @@ fn run_surface(args: KrigeSurfaceArgs, mut steps: Steps) -> Result<()> {
         fit_region(&mesh, &vertices, &options)
     });
     let fitted = result?;
+    // Build every output before writing any, so a failure writes nothing.
     let text = serde_json::to_string_pretty(&fitted.model)? + "\n";
-    io::atomic::write(&args.out, text.as_bytes())?;
+    let mut files = vec![(args.out.as_path(), text.into_bytes())];
     if let Some(path) = &args.mesh_out {
-        let name = format!("writing {}", path.display());
-        steps
-            .run(&name, || {
-                io::write(
-                    path,
-                    &fitted.mesh,
-                    &VertexAttributes::none(),
-                    io::Encoding::Binary,
-                )
-            })
-            .0?;
+        let bytes = super::mesh_bytes(path, false, &fitted.mesh, &VertexAttributes::none())?;
+        files.push((path, bytes));
     }
+    super::write_all(&files, &mut steps)?;
     drop(steps);
     let r = &fitted.model.report;
     if args.json {

@@ -6,16 +6,21 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use serde_json::json;
 use trimetric::face::{self, DetectOptions, FaceAnalysis, LANDMARK_NAMES};
-use trimetric::{io, TriMesh};
+use trimetric::TriMesh;
 
+use super::Output;
 use crate::cli::LandmarksArgs;
 use crate::output;
 use crate::progress::Steps;
 
 pub fn run(args: LandmarksArgs, mut steps: Steps) -> Result<()> {
-    if let Some(out) = &args.output {
-        io::atomic::refuse_overwrite(out, &[&args.mesh])?;
-    }
+    let outputs = super::given([args.output.as_deref().map(|path| Output {
+        flag: "-o",
+        path,
+        what: "the landmarks",
+        extensions: &["json"],
+    })]);
+    super::check_outputs(&outputs, &[&args.mesh])?;
     let (mesh, _, _) = super::read(&args.mesh, &mut steps)?;
     let started = Instant::now();
     let options = DetectOptions {
@@ -26,11 +31,10 @@ pub fn run(args: LandmarksArgs, mut steps: Steps) -> Result<()> {
         .with_context(|| format!("{}: automatic landmarks", args.mesh.display()))?;
     let seconds = started.elapsed().as_secs_f64();
     if let Some(out) = &args.output {
-        steps
-            .run(&format!("writing {}", out.display()), || {
-                analysis.landmarks.save(out)
-            })
-            .0?;
+        super::write_all(
+            &[(out, analysis.landmarks.to_json().into_bytes())],
+            &mut steps,
+        )?;
     }
     drop(steps);
     warn(&analysis.warnings);

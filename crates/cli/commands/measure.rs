@@ -6,10 +6,11 @@ use std::path::Path;
 use anyhow::{bail, Result};
 use serde_json::json;
 use trimetric::face::measure::{self, Measurement, Pair, RegionMeasurement};
-use trimetric::io;
+use trimetric::face::LANDMARK_NAMES;
 use trimetric::spatial::SurfaceIndex;
 
-use super::face::{check_outputs, geodesic_method, landmarks_for};
+use super::face::{geodesic_method, landmarks_for};
+use super::Output;
 use crate::cli::MeasureArgs;
 use crate::output;
 use crate::progress::Steps;
@@ -42,10 +43,13 @@ pub fn run(args: MeasureArgs, mut steps: Steps) -> Result<()> {
     if let Some(l) = &args.landmarks.landmarks {
         inputs.push(l);
     }
-    if let Some(out) = &args.output {
-        kind(out)?;
-        check_outputs(&[out], &inputs)?;
-    }
+    let outputs = super::given([args.output.as_deref().map(|path| Output {
+        flag: "-o",
+        path,
+        what: "the measurements",
+        extensions: &["csv", "json"],
+    })]);
+    super::check_outputs(&outputs, &inputs)?;
     let pairs: Vec<Pair> = if args.pairs.is_empty() {
         measure::default_pairs()
     } else {
@@ -54,9 +58,20 @@ pub fn run(args: MeasureArgs, mut steps: Steps) -> Result<()> {
             .map(|s| Pair::parse(s))
             .collect::<trimetric::Result<_>>()?
     };
+    if args.landmarks.landmarks.is_none() {
+        // Automatic landmarks have the standard names: check before detecting them.
+        check_names(&pairs, &[])?;
+    }
     let (mesh, _, _) = super::read(&args.mesh, &mut steps)?;
     let index = SurfaceIndex::new(&mesh);
     let set = landmarks_for(&args.mesh, &mesh, &index, &args.landmarks, &mut steps)?;
+    let in_file: Vec<&str> = set
+        .landmarks
+        .keys()
+        .chain(&set.missing)
+        .map(String::as_str)
+        .collect();
+    check_names(&pairs, &in_file)?;
     let method = geodesic_method(args.method);
     let (result, seconds) = steps.run("measuring", || {
         measure::measure(&mesh, &index, &set, &pairs, &method)
@@ -82,7 +97,7 @@ pub fn run(args: MeasureArgs, mut steps: Steps) -> Result<()> {
             Kind::Csv => csv(&measurements)?,
             Kind::Json => serde_json::to_string_pretty(&report)? + "\n",
         };
-        io::atomic::write(out, text.as_bytes())?;
+        super::write_all(&[(out, text.into_bytes())], &mut steps)?;
     }
     drop(steps);
     if args.json {
@@ -94,6 +109,26 @@ pub fn run(args: MeasureArgs, mut steps: Steps) -> Result<()> {
         set.units.name(),
         &args,
     )?)
+}
+
+/// Refuses pairs naming a landmark that is neither a standard one ([`LANDMARK_NAMES`]) nor in
+/// `extra` (the landmark file's names): a typo would otherwise be reported as `missing`.
+fn check_names(pairs: &[Pair], extra: &[&str]) -> Result<()> {
+    let known = |name: &str| LANDMARK_NAMES.contains(&name) || extra.contains(&name);
+    for p in pairs {
+        if let Some(name) = [&p.from, &p.to].into_iter().find(|n| !known(n)) {
+            let mut names: Vec<&str> = LANDMARK_NAMES.to_vec();
+            names.extend(extra.iter().filter(|n| !LANDMARK_NAMES.contains(n)));
+            bail!(
+                "pair {} ({}:{}): unknown landmark '{name}'; the known landmarks are {}",
+                p.name,
+                p.from,
+                p.to,
+                names.join(", ")
+            );
+        }
+    }
+    Ok(())
 }
 
 fn number(x: Option<f64>) -> String {

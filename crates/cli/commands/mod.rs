@@ -14,9 +14,9 @@ mod repair;
 mod shape;
 mod symmetry;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-use anyhow::Result;
+use anyhow::{bail, Context, Result};
 use trimetric::io::{self, Encoding, VertexAttributes};
 use trimetric::TriMesh;
 
@@ -50,25 +50,161 @@ fn read(path: &Path, steps: &mut Steps) -> Result<(TriMesh, VertexAttributes, f6
     Ok((mesh, attributes, seconds))
 }
 
-/// Writes a mesh where `out` says, refusing to overwrite any of `inputs`.
-fn write(
-    out: &OutputArgs,
-    inputs: &[&Path],
+/// The extensions of the mesh formats ([`io::Format`]).
+const MESH_EXTENSIONS: &[&str] = &["ply", "obj", "stl", "off"];
+
+/// One output file of a command, to check before anything is computed or written.
+pub struct Output<'a> {
+    /// The option that names the file (`-o`, `--field-out`), for messages.
+    pub flag: &'static str,
+    /// The file.
+    pub path: &'a Path,
+    /// What the file holds, for messages (`"the distance field"`).
+    pub what: &'static str,
+    /// The accepted extensions, lower case, without the dot.
+    pub extensions: &'static [&'static str],
+}
+
+impl<'a> Output<'a> {
+    /// A mesh file (`.ply`, `.obj`, `.stl` or `.off`).
+    pub fn mesh(flag: &'static str, path: &'a Path) -> Self {
+        Output {
+            flag,
+            path,
+            what: "the mesh",
+            extensions: MESH_EXTENSIONS,
+        }
+    }
+}
+
+/// The outputs that were given (`None`s are the options left out).
+pub fn given<'a>(outputs: impl IntoIterator<Item = Option<Output<'a>>>) -> Vec<Output<'a>> {
+    outputs.into_iter().flatten().collect()
+}
+
+/// Checks every output of a command before anything is computed, so that a failing command
+/// writes nothing: no two name the same file, and each has an extension its kind is written
+/// as, lies in an existing directory and is none of the `inputs`.
+pub fn check_outputs(outputs: &[Output], inputs: &[&Path]) -> Result<()> {
+    for (i, a) in outputs.iter().enumerate() {
+        for b in &outputs[..i] {
+            if file_key(a.path) == file_key(b.path) {
+                bail!(
+                    "{}: two outputs to the same file ({} and {}); choose different files",
+                    a.path.display(),
+                    b.flag,
+                    a.flag
+                );
+            }
+        }
+    }
+    for out in outputs {
+        let path = out.path;
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        if !ext.is_some_and(|e| out.extensions.contains(&e.as_str())) {
+            bail!(
+                "{}: {} writes {} as {}",
+                path.display(),
+                out.flag,
+                out.what,
+                extension_list(out.extensions)
+            );
+        }
+        if path.is_dir() || path.file_name().is_none() {
+            bail!(
+                "{}: {} names a directory, not a file",
+                path.display(),
+                out.flag
+            );
+        }
+        let dir = parent(path);
+        if !dir.is_dir() {
+            bail!(
+                "{}: {}: the directory {} does not exist",
+                path.display(),
+                out.flag,
+                dir.display()
+            );
+        }
+        io::atomic::refuse_overwrite(path, inputs)?;
+    }
+    Ok(())
+}
+
+/// `.a`, `.a or .b`, `.a, .b or .c`.
+fn extension_list(extensions: &[&str]) -> String {
+    let dotted: Vec<String> = extensions.iter().map(|e| format!(".{e}")).collect();
+    match dotted.split_last() {
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+        None => String::new(),
+    }
+}
+
+/// The directory a file is in (`.` for a bare name).
+fn parent(path: &Path) -> &Path {
+    path.parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."))
+}
+
+/// The file a path names, for comparing outputs that need not exist yet: the canonical path
+/// of an existing file, else the canonical directory joined with the name.
+fn file_key(path: &Path) -> PathBuf {
+    if let Ok(p) = std::fs::canonicalize(path) {
+        return p;
+    }
+    match (std::fs::canonicalize(parent(path)), path.file_name()) {
+        (Ok(dir), Some(name)) => dir.join(name),
+        _ => path.to_path_buf(),
+    }
+}
+
+/// Writes outputs that were all built before (so that a failure building one writes none),
+/// each atomically, as progress steps.
+fn write_all(files: &[(&Path, Vec<u8>)], steps: &mut Steps) -> Result<()> {
+    for (path, bytes) in files {
+        let name = format!("writing {}", path.display());
+        steps.run(&name, || io::atomic::write(path, bytes)).0?;
+    }
+    Ok(())
+}
+
+/// A mesh serialised for `path` (format from the extension; the text variant of PLY and STL
+/// with `ascii`).
+fn mesh_bytes(
+    path: &Path,
+    ascii: bool,
     mesh: &TriMesh,
     attributes: &VertexAttributes,
-    steps: &mut Steps,
-) -> Result<()> {
-    io::atomic::refuse_overwrite(&out.output, inputs)?;
-    let encoding = if out.ascii {
+) -> Result<Vec<u8>> {
+    let format = io::Format::from_path(path).with_context(|| {
+        format!(
+            "{}: the mesh is written as {}",
+            path.display(),
+            extension_list(MESH_EXTENSIONS)
+        )
+    })?;
+    let encoding = if ascii {
         Encoding::Ascii
     } else {
         Encoding::Binary
     };
-    let name = format!("writing {}", out.output.display());
-    steps
-        .run(&name, || io::write(&out.output, mesh, attributes, encoding))
-        .0?;
-    Ok(())
+    Ok(io::to_bytes(mesh, attributes, format, encoding)?)
+}
+
+/// Writes a mesh where `out` says (checked before with [`check_outputs`]).
+fn write(
+    out: &OutputArgs,
+    mesh: &TriMesh,
+    attributes: &VertexAttributes,
+    steps: &mut Steps,
+) -> Result<()> {
+    let bytes = mesh_bytes(&out.output, out.ascii, mesh, attributes)?;
+    write_all(&[(&out.output, bytes)], steps)
 }
 
 /// The line that reports a written mesh.

@@ -12,6 +12,7 @@ use trimetric::io;
 use trimetric::regions::{segment, RegionOptions, Segmentation};
 use trimetric::TriMesh;
 
+use super::Output;
 use crate::cli::RegionsArgs;
 use crate::output;
 use crate::progress::Steps;
@@ -20,10 +21,13 @@ use crate::progress::Steps;
 const LISTED: usize = 12;
 
 pub fn run(args: RegionsArgs, mut steps: Steps) -> Result<()> {
-    if let Some(out) = &args.output {
-        io::atomic::refuse_overwrite(out, &[&args.mesh])?;
-        output_kind(out)?;
-    }
+    let outputs = super::given([args.output.as_deref().map(|path| Output {
+        flag: "-o",
+        path,
+        what: "the regions",
+        extensions: &["json", "ply"],
+    })]);
+    super::check_outputs(&outputs, &[&args.mesh])?;
     if let Some(t) = args.flat.filter(|t| !(*t >= 0.0 && t.is_finite())) {
         bail!("--flat must be a non-negative number, got {t}");
     }
@@ -46,11 +50,8 @@ pub fn run(args: RegionsArgs, mut steps: Steps) -> Result<()> {
     let seg = seg?;
     let seconds = started.elapsed().as_secs_f64();
     if let Some(out) = &args.output {
-        steps
-            .run(&format!("writing {}", out.display()), || {
-                write(out, &mesh, &seg, &method, &options, seconds)
-            })
-            .0?;
+        let bytes = file_bytes(out, &mesh, &seg, &method, &options, seconds)?;
+        super::write_all(&[(out, bytes)], &mut steps)?;
     }
     drop(steps);
     let mut summary = seg.summary_json();
@@ -86,23 +87,28 @@ fn output_kind(path: &Path) -> Result<OutputKind> {
     }
 }
 
-fn write(
+/// The regions as the file `path` asks for: PLY (binary) or JSON.
+fn file_bytes(
     path: &Path,
     mesh: &TriMesh,
     seg: &Segmentation,
     method: &Method,
     options: &RegionOptions,
     seconds: f64,
-) -> Result<()> {
-    match output_kind(path)? {
-        OutputKind::Ply => io::write(path, mesh, &seg.vertex_attributes(), io::Encoding::Binary)?,
+) -> Result<Vec<u8>> {
+    Ok(match output_kind(path)? {
+        OutputKind::Ply => io::to_bytes(
+            mesh,
+            &seg.vertex_attributes(),
+            io::Format::Ply,
+            io::Encoding::Binary,
+        )?,
         OutputKind::Json => {
             let mut v = seg.to_json();
             add_run_info(&mut v, method, options, seconds);
-            io::atomic::write(path, (serde_json::to_string(&v)? + "\n").as_bytes())?;
+            (serde_json::to_string(&v)? + "\n").into_bytes()
         }
-    }
-    Ok(())
+    })
 }
 
 fn text(

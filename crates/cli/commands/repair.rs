@@ -7,6 +7,7 @@ use serde::Serialize;
 use trimetric::repair::{self, Action, RepairOptions};
 use trimetric::validate::{self, Report};
 
+use super::Output;
 use crate::cli::RepairArgs;
 use crate::output;
 use crate::progress::Steps;
@@ -20,7 +21,7 @@ struct RepairJson<'a> {
 }
 
 pub fn run(args: RepairArgs, mut steps: Steps) -> Result<()> {
-    trimetric::io::atomic::refuse_overwrite(&args.out.output, &[&args.mesh])?;
+    super::check_outputs(&[Output::mesh("-o", &args.out.output)], &[&args.mesh])?;
     let (mesh, attributes, _) = super::read(&args.mesh, &mut steps)?;
     let options = RepairOptions {
         largest_component: args.largest_component,
@@ -28,13 +29,7 @@ pub fn run(args: RepairArgs, mut steps: Steps) -> Result<()> {
     let (fixed, _) = steps.run("repairing", || repair::repair(&mesh, options));
     let attributes = attributes.select(&fixed.vertex_origin);
     let (report, _) = steps.run("validating the result", || validate::validate(&fixed.mesh));
-    super::write(
-        &args.out,
-        &[&args.mesh],
-        &fixed.mesh,
-        &attributes,
-        &mut steps,
-    )?;
+    super::write(&args.out, &fixed.mesh, &attributes, &mut steps)?;
     drop(steps);
     if args.json {
         return output::print_json(&RepairJson {

@@ -1,8 +1,6 @@
 //! `trimetric shape`: write an analytic test surface, optionally irregular and noisy, with its
 //! analytic curvatures.
 
-use std::path::Path;
-
 use anyhow::{bail, Result};
 use trimetric::face::synthetic::{Bump, SyntheticFace};
 use trimetric::io::{self, ScalarProperty, VertexAttributes};
@@ -10,6 +8,7 @@ use trimetric::shapes::{self, AnalyticSurface, Layout, NoiseLevel, Truth};
 use trimetric::spatial::SurfaceIndex;
 use trimetric::TriMesh;
 
+use super::Output;
 use crate::cli::{ShapeArgs, ShapeKind};
 use crate::output;
 use crate::progress::Steps;
@@ -40,9 +39,16 @@ pub fn run(args: ShapeArgs, mut steps: Steps) -> Result<()> {
              --truth-out work with icosphere, cylinder, torus, ellipsoid, saddle, paraboloid"
         );
     }
-    if let Some(truth) = &args.truth_out {
-        io::atomic::refuse_overwrite(truth, &[&args.out.output])?;
-    }
+    let outputs = super::given([
+        Some(Output::mesh("-o", &args.out.output)),
+        args.truth_out.as_deref().map(|path| Output {
+            flag: "--truth-out",
+            path,
+            what: "the curvature truth",
+            extensions: &["csv"],
+        }),
+    ]);
+    super::check_outputs(&outputs, &[])?;
     let (generated, _) = steps.run("generating", || generate(&args, surface));
     let (clean, truth) = generated;
     let mesh = match noise {
@@ -57,10 +63,20 @@ pub fn run(args: ShapeArgs, mut steps: Steps) -> Result<()> {
         }
         None => clean,
     };
-    super::write(&args.out, &[], &mesh, &VertexAttributes::none(), &mut steps)?;
+    // Build every output before writing any, so a failure writes nothing.
+    let mut files = vec![(
+        args.out.output.as_path(),
+        super::mesh_bytes(
+            &args.out.output,
+            args.out.ascii,
+            &mesh,
+            &VertexAttributes::none(),
+        )?,
+    )];
     if let (Some(path), Some(truth)) = (&args.truth_out, &truth) {
-        write_truth(path, truth, &mut steps)?;
+        files.push((path, truth_csv(truth)?.into_bytes()));
     }
+    super::write_all(&files, &mut steps)?;
     drop(steps);
     let mut report = super::wrote(&args.out.output, &mesh);
     if let Some(path) = &args.truth_out {
@@ -120,28 +136,40 @@ fn face(args: &ShapeArgs, mut steps: Steps) -> Result<()> {
             })
         })
         .collect::<Result<Vec<_>>>()?;
-    if let Some(l) = &args.landmarks_out {
-        io::atomic::refuse_overwrite(l, &[&args.out.output])?;
-        if l == &args.out.output {
-            bail!(
-                "{}: the mesh and the landmarks need different files",
-                l.display()
-            );
-        }
-    }
+    let outputs = super::given([
+        Some(Output::mesh("-o", &args.out.output)),
+        args.landmarks_out.as_deref().map(|path| Output {
+            flag: "--landmarks-out",
+            path,
+            what: "the landmarks",
+            extensions: &["json"],
+        }),
+    ]);
+    super::check_outputs(&outputs, &[])?;
     let spec = SyntheticFace {
         step: 10.0 / f64::from(args.resolution),
         bumps,
         left_stretch: 0.0,
     };
     let (mesh, _) = steps.run("generating", || spec.mesh());
-    super::write(&args.out, &[], &mesh, &VertexAttributes::none(), &mut steps)?;
+    // Build every output before writing any, so a failure writes nothing.
+    let mut files = vec![(
+        args.out.output.as_path(),
+        super::mesh_bytes(
+            &args.out.output,
+            args.out.ascii,
+            &mesh,
+            &VertexAttributes::none(),
+        )?,
+    )];
     let mut report = super::wrote(&args.out.output, &mesh);
     if let Some(path) = &args.landmarks_out {
         let index = SurfaceIndex::new(&mesh);
-        spec.landmarks(&mesh, &index, false).save(path)?;
+        let landmarks = spec.landmarks(&mesh, &index, false);
+        files.push((path, landmarks.to_json().into_bytes()));
         report += &format!("wrote {} (landmarks)\n", path.display());
     }
+    super::write_all(&files, &mut steps)?;
     drop(steps);
     output::print(&report)
 }
@@ -210,8 +238,8 @@ fn resolution_mesh(surface: AnalyticSurface, resolution: u32) -> TriMesh {
     }
 }
 
-/// Writes the truth CSV (`vertex,k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,interior`).
-fn write_truth(path: &Path, (t, interior): &Truths, steps: &mut Steps) -> Result<()> {
+/// The truth CSV (`vertex,k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,interior`).
+fn truth_csv((t, interior): &Truths) -> Result<String> {
     let column = |name: &str, f: &dyn Fn(usize) -> f64| ScalarProperty {
         name: name.to_owned(),
         values: (0..t.len()).map(f).collect(),
@@ -227,7 +255,5 @@ fn write_truth(path: &Path, (t, interior): &Truths, steps: &mut Steps) -> Result
         column("d2z", &|v| t[v].d2.z),
         column("interior", &|v| f64::from(u8::from(interior[v]))),
     ];
-    let name = format!("writing {}", path.display());
-    steps.run(&name, || io::csv::write(path, &columns)).0?;
-    Ok(())
+    Ok(io::csv::to_string(&columns)?)
 }

@@ -8,7 +8,8 @@ use trimetric::face::symmetry::{self, SymmetryOptions, SymmetryReport, Weights};
 use trimetric::io::{self, ScalarProperty, VertexAttributes};
 use trimetric::spatial::SurfaceIndex;
 
-use super::face::{check_outputs, geodesic_method, landmarks_for};
+use super::face::{geodesic_method, landmarks_for};
+use super::Output;
 use crate::cli::SymmetryArgs;
 use crate::output;
 use crate::progress::Steps;
@@ -19,17 +20,21 @@ pub fn run(args: SymmetryArgs, mut steps: Steps) -> Result<()> {
     if let Some(l) = &args.landmarks.landmarks {
         inputs.push(l);
     }
-    let outputs: Vec<&Path> = [&args.output, &args.map_out]
-        .into_iter()
-        .flatten()
-        .map(|p| p.as_path())
-        .collect();
-    check_outputs(&outputs, &inputs)?;
-    if let Some(map) = &args.map_out {
-        if io::Format::from_path(map) != Some(io::Format::Ply) {
-            bail!("{}: the asymmetry map is written as .ply", map.display());
-        }
-    }
+    let outputs = super::given([
+        args.output.as_deref().map(|path| Output {
+            flag: "-o",
+            path,
+            what: "the report",
+            extensions: &["json"],
+        }),
+        args.map_out.as_deref().map(|path| Output {
+            flag: "--map-out",
+            path,
+            what: "the asymmetry map",
+            extensions: &["ply"],
+        }),
+    ]);
+    super::check_outputs(&outputs, &inputs)?;
     if !(args.cutoff.is_finite() && args.cutoff > 0.0) {
         bail!(
             "--cutoff must be a positive number of mm, got {}",
@@ -69,10 +74,12 @@ pub fn run(args: SymmetryArgs, mut steps: Steps) -> Result<()> {
     });
     let report = result?;
     let mut value = serde_json::to_value(&report)?;
-    value["plane_source"] = if set.symmetry_plane.is_some() {
-        "landmarks file".into()
-    } else {
-        "fitted to the landmarks".into()
+    // Automatic landmarks always bring the plane their detection registered with the
+    // face's mirror image; a landmark file may bring one.
+    value["plane_source"] = match (&args.landmarks.landmarks, set.symmetry_plane) {
+        (None, _) => "automatic landmarks (mirror registration)".into(),
+        (Some(_), Some(_)) => "landmarks file".into(),
+        (Some(_), None) => "fitted to the landmarks".into(),
     };
     value["method"] = options.method.name().into();
     value["units"] = set.units.name().into();
@@ -97,12 +104,14 @@ pub fn run(args: SymmetryArgs, mut steps: Steps) -> Result<()> {
         }
         None => None,
     };
+    let mut files = Vec::new();
     if let Some(out) = &args.output {
-        io::atomic::write(out, report_text.as_bytes())?;
+        files.push((out.as_path(), report_text.clone().into_bytes()));
     }
-    if let (Some(path), Some(bytes)) = (&args.map_out, &map_bytes) {
-        io::atomic::write(path, bytes)?;
+    if let (Some(path), Some(bytes)) = (&args.map_out, map_bytes) {
+        files.push((path.as_path(), bytes));
     }
+    super::write_all(&files, &mut steps)?;
     drop(steps);
     if args.json {
         return output::print(&report_text);

@@ -43,6 +43,12 @@ fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let verbose = std::env::var("VERBOSE").is_ok();
     let only: Vec<String> = std::env::args().skip(1).collect();
+    // The shared meshes: `$TRIMETRIC_SHARED_DATA/faces`, else `../shared/data/faces` next to
+    // the repository.
+    let faces = std::env::var_os("TRIMETRIC_SHARED_DATA")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| root.join("../../../shared/data"))
+        .join("faces");
     let mut all = Vec::new();
     for (stem, file) in FACES {
         if !only.is_empty() && !only.iter().any(|o| o == stem) {
@@ -50,7 +56,12 @@ fn main() {
         }
         let reference =
             LandmarkSet::load(&root.join(format!("tests/data/landmarks/{stem}.json"))).unwrap();
-        let mesh = trimetric::io::read(root.join("../../../shared/data/faces").join(file)).unwrap();
+        let path = faces.join(file);
+        if !path.exists() {
+            println!("{stem}: skipped, {} not found", path.display());
+            continue;
+        }
+        let mesh = trimetric::io::read(&path).unwrap();
         let start = Instant::now();
         let options = DetectOptions {
             units: reference.units,

@@ -88,17 +88,19 @@ fn regularised_double_area(p: &[Vec3; 3]) -> f64 {
 pub fn corner_cotangents(mesh: &TriMesh) -> Vec<[f64; 3]> {
     (0..mesh.face_count())
         .into_par_iter()
-        .map(|f| {
-            usable_triangle(mesh, f).map_or([0.0; 3], |p| {
-                let denominator = regularised_double_area(&p);
-                std::array::from_fn(|i| {
-                    let u = p[(i + 1) % 3] - p[i];
-                    let v = p[(i + 2) % 3] - p[i];
-                    u.dot(v) / denominator
-                })
-            })
-        })
+        .map(|f| usable_triangle(mesh, f).map_or([0.0; 3], |p| triangle_cotangents(&p)))
         .collect()
+}
+
+/// Regularised cotangents of the corner angles of one triangle given by its corner positions
+/// (see [`corner_cotangents`]).
+pub fn triangle_cotangents(p: &[Vec3; 3]) -> [f64; 3] {
+    let denominator = regularised_double_area(p);
+    std::array::from_fn(|i| {
+        let u = p[(i + 1) % 3] - p[i];
+        let v = p[(i + 2) % 3] - p[i];
+        u.dot(v) / denominator
+    })
 }
 
 /// The entries of [`cotan_laplacian`] face by face: nine triplets `(row, col, value)` per face
@@ -111,11 +113,18 @@ pub fn laplacian_triplets(
     mesh: &TriMesh,
     cotangents: &[[f64; 3]],
 ) -> Vec<Triplet<usize, usize, f64>> {
-    let mut triplets = Vec::with_capacity(9 * mesh.face_count());
-    for (corners, cot) in mesh.faces().iter().zip(cotangents) {
-        if has_repeated_index(*corners) {
-            continue;
-        }
+    let faces = mesh.faces().iter().zip(cotangents);
+    stiffness_triplets(faces.filter(|(corners, _)| !has_repeated_index(**corners)))
+}
+
+/// The stiffness blocks of the given faces and their corner cotangents, as triplets. A face
+/// may repeat a vertex here (an intrinsic triangulation can have an edge from a vertex to
+/// itself): its entries still sum to the right energy.
+pub fn stiffness_triplets<'a>(
+    faces: impl Iterator<Item = (&'a [u32; 3], &'a [f64; 3])>,
+) -> Vec<Triplet<usize, usize, f64>> {
+    let mut triplets = Vec::new();
+    for (corners, cot) in faces {
         for (i, &row) in corners.iter().enumerate() {
             for (j, &col) in corners.iter().enumerate() {
                 // Edge (i, j) is opposite the third corner k; the diagonal collects the two
@@ -166,17 +175,18 @@ pub fn cotan_laplacian(mesh: &TriMesh) -> SparseColMat<usize, f64> {
 /// assert!((mass.iter().sum::<f64>() - mesh.area()).abs() < 1e-12);
 /// ```
 pub fn lumped_mass(mesh: &TriMesh) -> Vec<f64> {
-    let conn = mesh.connectivity();
-    let face_areas = mesh.face_areas();
-    (0..mesh.vertex_count() as u32)
-        .into_par_iter()
-        .map(|v| {
-            conn.outgoing(v)
-                .iter()
-                .map(|&h| face_areas[conn.face(h) as usize] / 3.0)
-                .sum()
-        })
-        .collect()
+    lumped_mass_of(mesh.vertex_count(), mesh.faces(), &mesh.face_areas())
+}
+
+/// [`lumped_mass`] of any triangles on `vertex_count` vertices with the given areas.
+pub fn lumped_mass_of(vertex_count: usize, faces: &[[u32; 3]], areas: &[f64]) -> Vec<f64> {
+    let mut mass = vec![0.0; vertex_count];
+    for (corners, &area) in faces.iter().zip(areas) {
+        for &v in corners {
+            mass[v as usize] += area / 3.0;
+        }
+    }
+    mass
 }
 
 /// Gradient of piecewise-linear functions on faces and its adjoint, the integrated
@@ -217,21 +227,39 @@ pub struct GradientOperator {
 impl GradientOperator {
     /// Precomputes hat-function gradients and the vertex-to-corner adjacency.
     pub fn new(mesh: &TriMesh) -> Self {
-        let (hat_gradients, areas) = (0..mesh.face_count())
+        Self::from_triangles(mesh.vertex_count(), mesh.faces().to_vec(), |f| {
+            usable_triangle(mesh, f)
+        })
+    }
+
+    /// The operator of any triangles on `vertex_count` vertices, face `f` having the corner
+    /// positions `shape(f)` (`None`: no geometry, zero gradients). The positions need only be
+    /// right up to a rigid motion per face: an intrinsic triangulation's faces laid out in the
+    /// plane will do, since gradients and divergence only meet within a face.
+    pub fn from_triangles(
+        vertex_count: usize,
+        faces: Vec<[u32; 3]>,
+        shape: impl Fn(usize) -> Option<[Vec3; 3]> + Sync,
+    ) -> Self {
+        let (hat_gradients, areas) = (0..faces.len())
             .into_par_iter()
-            .map(|f| usable_triangle(mesh, f).map_or(([Vec3::ZERO; 3], 0.0), |p| hat_gradients(&p)))
+            .map(|f| shape(f).map_or(([Vec3::ZERO; 3], 0.0), |p| hat_gradients(&p)))
             .unzip();
-        let conn = mesh.connectivity();
-        let mut vertex_offsets = Vec::with_capacity(mesh.vertex_count() + 1);
-        let mut vertex_corners = Vec::with_capacity(conn.halfedge_count());
-        vertex_offsets.push(0);
-        for v in 0..mesh.vertex_count() as u32 {
-            // Outgoing half-edge 3 f + i starts at corner i of face f.
-            vertex_corners.extend_from_slice(conn.outgoing(v));
-            vertex_offsets.push(vertex_corners.len() as u32);
+        let mut vertex_offsets = vec![0u32; vertex_count + 1];
+        for &v in faces.iter().flatten() {
+            vertex_offsets[v as usize + 1] += 1;
+        }
+        for v in 0..vertex_count {
+            vertex_offsets[v + 1] += vertex_offsets[v];
+        }
+        let mut filled = vertex_offsets.clone();
+        let mut vertex_corners = vec![0u32; 3 * faces.len()];
+        for (c, &v) in faces.iter().flatten().enumerate() {
+            vertex_corners[filled[v as usize] as usize] = c as u32;
+            filled[v as usize] += 1;
         }
         GradientOperator {
-            faces: mesh.faces().to_vec(),
+            faces,
             hat_gradients,
             areas,
             vertex_offsets,
@@ -239,7 +267,7 @@ impl GradientOperator {
         }
     }
 
-    /// The triangles the operator was built for (the mesh's faces).
+    /// The triangles the operator was built for.
     pub fn faces(&self) -> &[[u32; 3]] {
         &self.faces
     }

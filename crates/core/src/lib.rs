@@ -42,6 +42,7 @@ pub mod error;
 pub mod face;
 pub mod geodesic;
 pub mod geometry;
+pub mod intrinsic;
 pub mod io;
 pub mod kriging;
 pub mod laplacian;

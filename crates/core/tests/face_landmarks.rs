@@ -249,3 +249,23 @@ fn a_statue_not_at_life_size_is_found_with_the_scale_search() {
     let prn = errors.iter().find(|e| e.0 == "prn").unwrap().1;
     assert!(prn < 1.5, "prn off by {prn:.1} mm");
 }
+
+/// Landmarks given by the user are snapped onto the surface, but one that lies far from it
+/// (another scan's file, other units) is refused, naming it.
+#[test]
+fn a_landmark_far_from_the_surface_is_refused() {
+    let spec = trimetric::face::synthetic::SyntheticFace::default();
+    let mesh = spec.mesh();
+    let index = trimetric::spatial::SurfaceIndex::new(&mesh);
+    let set = spec.landmarks(&mesh, &index, false);
+    let mut near = set.clone();
+    near.landmarks.get_mut("prn").unwrap().position += trimetric::Vec3::new(0.0, 0.0, 2.0);
+    near.snap(&mesh, &index).unwrap();
+    let mut far = set.clone();
+    far.landmarks.get_mut("prn").unwrap().position += trimetric::Vec3::new(0.0, 0.0, 30.0);
+    let err = far.snap(&mesh, &index).unwrap_err().to_string();
+    assert!(
+        err.contains("prn") && err.contains("mm from the surface"),
+        "{err}"
+    );
+}

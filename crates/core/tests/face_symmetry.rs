@@ -300,3 +300,59 @@ fn landmarks_on_different_pieces_are_unreachable() {
     assert_eq!(m[0].status, Status::Unreachable);
     assert!(m[0].geodesic.is_none() && m[0].euclidean.is_some());
 }
+
+/// A half-size copy of the face whose landmark set says so (`scale` 2, as the scale search
+/// finds for a statue) gets the same region discs, scaled: a quarter of the areas.
+#[test]
+fn regions_of_a_statue_are_sized_for_its_life_size_face() {
+    let (mesh, index, set) = face(&SyntheticFace::default(), true);
+    let half = TriMesh::new(
+        mesh.positions().iter().map(|&p| p * 0.5).collect(),
+        mesh.faces().to_vec(),
+    )
+    .unwrap();
+    let half_index = SurfaceIndex::new(&half);
+    let mut half_set = set.clone();
+    half_set.scale = 2.0;
+    for l in half_set.landmarks.values_mut() {
+        l.position = l.position * 0.5;
+    }
+    let regions = measure::default_regions();
+    let at = |m: &TriMesh, i: &SurfaceIndex, s: &LandmarkSet| {
+        measure::measure_regions(m, i, s, &regions, &Method::Exact).unwrap()
+    };
+    let (full, small) = (at(&mesh, &index, &set), at(&half, &half_index, &half_set));
+    for (a, b) in full.iter().zip(&small) {
+        let (a, b) = (a.left.as_ref().unwrap(), b.left.as_ref().unwrap());
+        assert!(
+            (b.area / a.area - 0.25).abs() < 1e-6,
+            "{}: {} vs {}",
+            a.area,
+            b.area,
+            0.25
+        );
+    }
+}
+
+/// The worst point of a real scan's map is not on its rim (where a cut-off scan's two sides
+/// end differently), and the landmark naming it is near.
+#[test]
+fn the_worst_asymmetry_is_off_the_rim_and_named_by_a_near_landmark() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/facefuns_f26.ply");
+    let mesh = trimetric::io::read(&path).unwrap();
+    let index = SurfaceIndex::new(&mesh);
+    let found = trimetric::face::detect_landmarks(&mesh, &Default::default()).unwrap();
+    let plane = symmetry::plane_for(&found.landmarks).unwrap();
+    let options = SymmetryOptions::default();
+    let r = symmetry::symmetry(&mesh, &index, &found.landmarks, &plane, &options).unwrap();
+    let worst = r.worst.unwrap();
+    let conn = mesh.connectivity();
+    assert!(!conn.is_boundary_vertex(worst.vertex), "{worst:?}");
+    if let Some(d) = worst.landmark_distance_mm {
+        assert!(d <= 25.0, "{worst:?}");
+    }
+    eprintln!(
+        "worst {:.2} mm at vertex {} near {:?}",
+        worst.asymmetry_mm, worst.vertex, worst.landmark
+    );
+}

@@ -112,6 +112,8 @@ pub fn detect_landmarks(mesh: &TriMesh, options: &DetectOptions) -> Result<FaceA
         fit,
         mut analysis,
     } = super::scale::life_size_factor(mesh, options.units)?;
+    // Stated units that do not fit any face are the likelier mistake than a tiny statue.
+    analysis.warnings.extend(unit_warnings(mesh, options.units));
     analysis.warnings.push(format!(
         "found as a face {:.4} times life size (in {}); its landmark distances differ from \
          adult means by {:.0}% (spread; about 10% for a real face, more when landmarks are \
@@ -157,9 +159,8 @@ pub(super) fn detect_at_scale(mesh: &TriMesh, units: Units, scale: f64) -> Resul
     let found = face.landmarks();
     let mut set = LandmarkSet {
         units,
-        landmarks: BTreeMap::new(),
-        missing: Vec::new(),
-        symmetry_plane: None,
+        scale,
+        ..LandmarkSet::default()
     };
     for name in LANDMARK_NAMES {
         match found.get(name) {

@@ -72,13 +72,18 @@ pub struct Landmark {
     pub confidence: f64,
 }
 
+/// Farthest a given landmark may lie from the surface to be snapped onto it (mm on a
+/// life-size face): a landmark picked on the scan lies on it, up to the picking tool's
+/// resolution.
+pub const MAX_SNAP_MM: f64 = 10.0;
+
 fn one() -> f64 {
     1.0
 }
 
 /// Named landmarks of one scan, with the names that could not be found and the mid-sagittal
 /// plane when known.
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LandmarkSet {
     /// Length unit of the scan.
     #[serde(default)]
@@ -91,6 +96,27 @@ pub struct LandmarkSet {
     /// The mid-sagittal plane, normal towards the subject's left.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub symmetry_plane: Option<Plane>,
+    /// The factor that makes the scan (in millimetres per its units) a life-size face: 1
+    /// unless found by the scale search for a statue. Sizes meant for a life-size face (the
+    /// regions' radii, the symmetry map's cutoff) are divided by it on this scan.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub scale: f64,
+}
+
+impl Default for LandmarkSet {
+    fn default() -> Self {
+        LandmarkSet {
+            units: Units::default(),
+            landmarks: BTreeMap::new(),
+            missing: Vec::new(),
+            symmetry_plane: None,
+            scale: 1.0,
+        }
+    }
+}
+
+fn is_one(x: &f64) -> bool {
+    *x == 1.0
 }
 
 impl LandmarkSet {
@@ -105,8 +131,12 @@ impl LandmarkSet {
     }
 
     /// Moves every landmark onto the closest point of `mesh` and sets its nearest vertex.
-    /// Fails, naming the landmark, when a position is not finite or the mesh has no faces.
+    /// Fails, naming the landmark, when a position is not finite, the mesh has no faces, or
+    /// a landmark lies farther than [`MAX_SNAP_MM`] from the surface (on a life-size face):
+    /// then the file belongs to another scan, or to other units, and its distances would be
+    /// nonsense.
     pub fn snap(&mut self, mesh: &TriMesh, index: &SurfaceIndex) -> Result<()> {
+        let mm = self.units.millimetres() * self.scale;
         for (name, l) in &mut self.landmarks {
             let hit = index.closest_point(mesh, l.position).ok_or_else(|| {
                 Error::InvalidInput(format!(
@@ -114,6 +144,14 @@ impl LandmarkSet {
                     l.position.to_array()
                 ))
             })?;
+            if hit.distance * mm > MAX_SNAP_MM {
+                return Err(Error::InvalidInput(format!(
+                    "landmark {name} lies {:.1} mm from the surface (more than {MAX_SNAP_MM} \
+                     mm, in {}): the landmarks are not of this scan, or not in its units",
+                    hit.distance * self.units.millimetres(),
+                    self.units.name()
+                )));
+            }
             l.position = hit.point;
             l.vertex = index
                 .nearest_vertex(mesh, hit.point)

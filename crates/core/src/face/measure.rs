@@ -456,7 +456,7 @@ pub fn measure_regions(
     regions: &[RegionSpec],
     method: &Method,
 ) -> Result<Vec<RegionMeasurement>> {
-    let scale = 1.0 / set.units.millimetres();
+    let scale = 1.0 / (set.units.millimetres() * set.scale);
     regions
         .par_iter()
         .map(|r| {

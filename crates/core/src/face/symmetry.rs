@@ -40,8 +40,10 @@
 //! the mesh boundary, or farther than [`SymmetryOptions::cutoff_mm`] (10 mm). The RMS is
 //! area-weighted over the mapped vertices (each vertex carries a third of its faces' area) and
 //! reported in mm. The **worst** point is the mapped vertex with the largest `a(v)`, i.e. where
-//! one side stands out most; its side is the side of the plane it lies on, and it is named by
-//! its nearest landmark and the region disc it falls in.
+//! one side stands out most, leaving out the scan's rim (boundary vertices and their
+//! neighbours: where a scan is cut off, its two sides end differently); its side is the side
+//! of the plane it lies on, and it is named by its nearest landmark (when one lies within
+//! 25 mm on a life-size face) and the region disc it falls in.
 
 use crate::curvature::{self, CurvatureField, QuadricOptions};
 use crate::error::{Error, Result};
@@ -495,7 +497,7 @@ pub fn symmetry(
         })
         .collect();
     // The map.
-    let map = asymmetry_map(mesh, index, plane, options.cutoff_mm / mm);
+    let map = asymmetry_map(mesh, index, plane, options.cutoff_mm / (mm * set.scale));
     let map_mm: Vec<f64> = map.values.iter().map(|v| v * mm).collect();
     // Regions, with curvature.
     let field = curvature::estimate(mesh, &options.curvature)?;
@@ -517,7 +519,7 @@ pub fn symmetry(
                 radius_mm: spec.radius_mm,
                 area_difference: diff(&|l, r| Some(relative(l.area_mm2, r.area_mm2))),
                 volume_difference: diff(&|l, r| {
-                    let scale = 0.5 * (l.area_mm2 + r.area_mm2) * spec.radius_mm;
+                    let scale = 0.5 * (l.area_mm2 + r.area_mm2) * spec.radius_mm / set.scale;
                     (scale > 0.0).then(|| (l.volume_mm3 - r.volume_mm3).abs() / scale)
                 }),
                 curvedness_difference: diff(&|l, r| {
@@ -604,6 +606,9 @@ fn region_side(d: &Disc, field: &CurvatureField, map_mm: &[f64], mm: f64) -> Reg
     }
 }
 
+/// A landmark names the worst point when it lies this close (mm on a life-size face).
+const WORST_LANDMARK_RADIUS_MM: f64 = 25.0;
+
 fn worst(
     mesh: &TriMesh,
     set: &LandmarkSet,
@@ -613,10 +618,15 @@ fn worst(
     discs: &[measure::RegionMeasurement],
     mm: f64,
 ) -> Option<Worst> {
+    let conn = mesh.connectivity();
+    let near_rim = |v: u32| {
+        conn.is_boundary_vertex(v)
+            || (conn.outgoing(v).iter()).any(|&h| conn.is_boundary_vertex(conn.target(h)))
+    };
     let (v, &a) = map_mm
         .iter()
         .enumerate()
-        .filter(|(_, a)| a.is_finite())
+        .filter(|(v, a)| a.is_finite() && !near_rim(*v as u32))
         .max_by(|x, y| x.1.total_cmp(y.1))?;
     let v = v as u32;
     let p = mesh.position(v);
@@ -624,7 +634,8 @@ fn worst(
         .landmarks
         .iter()
         .map(|(n, l)| (n, l.position.distance(p)))
-        .min_by(|x, y| x.1.total_cmp(&y.1));
+        .min_by(|x, y| x.1.total_cmp(&y.1))
+        .filter(|(_, d)| d * mm * set.scale <= WORST_LANDMARK_RADIUS_MM);
     let region = specs
         .iter()
         .zip(discs)

@@ -212,6 +212,7 @@ impl SyntheticFace {
             symmetry_plane: with_plane
                 .then(|| Plane::new(Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0)))
                 .flatten(),
+            scale: 1.0,
         };
         set.snap(mesh, index)
             .expect("the face has faces and finite landmarks");

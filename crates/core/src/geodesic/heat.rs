@@ -45,9 +45,22 @@
 //!   several components and slivers (see the regularisation in [`crate::laplacian`]) are
 //!   fine.
 //!
+//! - **Triangles** ([`HeatOptions::intrinsic_delaunay`], default): the operators are built on
+//!   the mesh's intrinsic Delaunay triangulation ([`crate::intrinsic`]; the "robust" heat
+//!   method of Sharp & Crane 2020), not on its own triangles. The heat far from the sources
+//!   is many orders of magnitude below the heat at them, and only survives the solve if no
+//!   cancellation occurs, i.e. if `M + tL` is an M-matrix (non-positive off-diagonals):
+//!   true for Delaunay triangles, false where obtuse slivers give negative cotangent
+//!   weights. Measured against the exact distance (mean relative error, full field from one
+//!   vertex): facefuns_f26 from vertex 1000 0.91 → 0.0081 (with the mesh's own triangles the
+//!   farthest distance is 34 mm instead of 285: the far heat is rounding noise),
+//!   facefuns_m46 0.78 → 0.0071, the raw range map 0.075 → 0.022, nefertiti 0.020 → 0.008,
+//!   laurana 0.020 → 0.009; spheres, stfaces, the bunny and fandisk unchanged (±0.001), in
+//!   the same time.
+//!
 //! The heat decays roughly geometrically per edge ring, so on meshes with many thousands of
 //! rings between a source and the far side, `u` can underflow; the distance is then computed
-//! from the components' remaining non-zero heat only. This is not an issue at face-scan sizes.
+//! from the components' remaining non-zero heat only. (Face scans have a few hundred.)
 
 use faer::sparse::{Argsort, Pair, SparseColMat, SymbolicSparseColMat, Triplet};
 use rayon::prelude::*;
@@ -55,7 +68,8 @@ use rayon::prelude::*;
 use crate::cholesky::{CholeskyAnalysis, CholeskyFactor};
 use crate::error::{Error, Result};
 use crate::geodesic::DistanceField;
-use crate::laplacian::{corner_cotangents, laplacian_triplets, lumped_mass, GradientOperator};
+use crate::intrinsic::IntrinsicTriangulation;
+use crate::laplacian::{lumped_mass_of, stiffness_triplets, triangle_cotangents, GradientOperator};
 use crate::math::Vec3;
 use crate::mesh::{Connectivity, TriMesh, INVALID};
 use crate::surface_point::SurfacePoint;
@@ -76,12 +90,18 @@ pub enum Boundary {
 
 /// Parameters of the heat method.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
 pub struct HeatOptions {
     /// Diffusion time in units of the squared mean edge length: `t = time_factor · h²`.
     /// Default 1 (Crane et al. 2013). Must be positive and finite.
     pub time_factor: f64,
     /// Boundary condition of the heat flow; ignored on closed meshes.
     pub boundary: Boundary,
+    /// Build the operators on the mesh's intrinsic Delaunay triangulation
+    /// ([`crate::intrinsic`]) instead of its own triangles. Default true: on raw scans, whose
+    /// slivers give the mesh's own cotangent Laplacian large negative weights, it is several
+    /// times more accurate (see the module docs); on a Delaunay mesh it changes nothing.
+    pub intrinsic_delaunay: bool,
 }
 
 impl Default for HeatOptions {
@@ -89,6 +109,7 @@ impl Default for HeatOptions {
         HeatOptions {
             time_factor: 1.0,
             boundary: Boundary::Average,
+            intrinsic_delaunay: true,
         }
     }
 }
@@ -122,6 +143,8 @@ impl Default for HeatOptions {
 #[derive(Debug)]
 pub struct HeatSolver {
     operator: GradientOperator,
+    /// The mesh's faces, which face sources refer to (the operator's may be intrinsic).
+    source_faces: Vec<[u32; 3]>,
     positions: Vec<Vec3>,
     edge_vertices: Vec<[u32; 2]>,
     /// Component of each vertex, [`INVALID`] for vertices without geometry.
@@ -166,7 +189,8 @@ impl HeatSolver {
         let n = mesh.vertex_count();
         let h = mesh.mean_edge_length();
         let time = options.time_factor * h * h;
-        let pattern = Pattern::new(n, laplacian_triplets(mesh, &corner_cotangents(mesh)))?;
+        let triangles = Triangles::new(mesh, options.intrinsic_delaunay);
+        let pattern = Pattern::new(n, triangles.stiffness())?;
         let without_geometry: Vec<bool> = pattern.stiffness_diagonal().map(|d| d <= 0.0).collect();
         let (vertex_component, component_count) = vertex_components(conn, &without_geometry);
         let pins = first_vertex_per_component(&vertex_component, component_count);
@@ -174,7 +198,7 @@ impl HeatSolver {
             .into_par_iter()
             .map(|v| conn.is_boundary_vertex(v))
             .collect();
-        let mass = lumped_mass(mesh);
+        let mass = lumped_mass_of(n, &triangles.faces, &triangles.areas());
 
         let mut pinned = without_geometry.clone();
         for &p in &pins {
@@ -203,7 +227,8 @@ impl HeatSolver {
             .map(|e| conn.edge_vertices(e))
             .collect();
         Ok(HeatSolver {
-            operator: GradientOperator::new(mesh),
+            operator: triangles.gradient_operator(n),
+            source_faces: mesh.faces().to_vec(),
             positions: mesh.positions().to_vec(),
             edge_vertices,
             vertex_component,
@@ -265,7 +290,7 @@ impl HeatSolver {
                 [(a, 1.0 - t), (b, t), (a, 0.0)]
             }
             SurfacePoint::Face { face, bary } => {
-                let faces = self.operator.faces();
+                let faces = &self.source_faces;
                 let count = faces.len();
                 assert!((face as usize) < count, "source face {face} of {count}");
                 let [a, b, c] = faces[face as usize];
@@ -434,6 +459,63 @@ pub fn heat_distances(
     options: HeatOptions,
 ) -> Result<DistanceField> {
     Ok(HeatSolver::new(mesh, options)?.distances(sources))
+}
+
+/// The triangles the operators are built on, with each face's corner positions (laid out in
+/// the plane for intrinsic faces; `None` for a face without geometry).
+struct Triangles {
+    faces: Vec<[u32; 3]>,
+    shapes: Vec<Option<[Vec3; 3]>>,
+}
+
+impl Triangles {
+    /// The mesh's intrinsic Delaunay triangulation, or its own faces.
+    fn new(mesh: &TriMesh, intrinsic_delaunay: bool) -> Self {
+        if intrinsic_delaunay {
+            let t = IntrinsicTriangulation::delaunay(mesh);
+            let shapes = (0..t.faces().len()).map(|f| Some(t.layout(f))).collect();
+            return Triangles {
+                faces: t.faces().to_vec(),
+                shapes,
+            };
+        }
+        let shapes = (0..mesh.face_count())
+            .map(|f| {
+                let corners = mesh.faces()[f];
+                (!crate::validate::has_repeated_index(corners)).then(|| mesh.triangle(f as u32))
+            })
+            .collect();
+        Triangles {
+            faces: mesh.faces().to_vec(),
+            shapes,
+        }
+    }
+
+    /// The cotangent stiffness matrix's triplets.
+    fn stiffness(&self) -> Vec<Triplet<usize, usize, f64>> {
+        let cotangents: Vec<[f64; 3]> = (self.shapes.iter())
+            .map(|p| p.as_ref().map_or([0.0; 3], triangle_cotangents))
+            .collect();
+        let faces = self.faces.iter().zip(&cotangents);
+        stiffness_triplets(
+            faces
+                .zip(&self.shapes)
+                .filter(|(_, p)| p.is_some())
+                .map(|(f, _)| f),
+        )
+    }
+
+    /// True face areas (slivers keep their small mass).
+    fn areas(&self) -> Vec<f64> {
+        (self.shapes.iter())
+            .map(|p| p.map_or(0.0, |p| 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm()))
+            .collect()
+    }
+
+    fn gradient_operator(self, vertex_count: usize) -> GradientOperator {
+        let shapes = self.shapes;
+        GradientOperator::from_triangles(vertex_count, self.faces, |f| shapes[f])
+    }
 }
 
 /// Rejects what the heat method cannot handle, naming the first offending element.
@@ -915,6 +997,68 @@ mod tests {
         }
         eprintln!("bow-tie: max relative error beyond the corner {worst:.4}");
         assert!(worst < 0.05, "{worst}");
+    }
+
+    /// The mean relative error of the heat distances from `source` against the exact ones
+    /// (vertices beyond five mean edge lengths), and the farthest heat and exact distances.
+    fn error_against_exact(mesh: &TriMesh, source: u32, intrinsic_delaunay: bool) -> [f64; 3] {
+        let point = [SurfacePoint::Vertex(source)];
+        let exact = crate::geodesic::exact::ExactSolver::new(mesh)
+            .unwrap()
+            .vertex_distances(&point);
+        let options = HeatOptions {
+            intrinsic_delaunay,
+            ..HeatOptions::default()
+        };
+        let heat = heat_distances(mesh, &point, options).unwrap();
+        let near = 5.0 * mesh.mean_edge_length();
+        let (mut sum, mut count, mut far) = (0.0, 0, [0.0f64; 2]);
+        for v in 0..mesh.vertex_count() as u32 {
+            let (Some(e), Some(d)) = (exact.get(v), heat.get(v)) else {
+                continue;
+            };
+            far = [far[0].max(d), far[1].max(e)];
+            if e > near {
+                sum += (d - e).abs() / e;
+                count += 1;
+            }
+        }
+        [sum / count as f64, far[0], far[1]]
+    }
+
+    /// On the facefuns scans the plain cotangent Laplacian loses the far heat to cancellation
+    /// (obtuse slivers) and the field collapses; the intrinsic Delaunay one keeps it. The raw
+    /// range map (slivers, holes, bow-ties) gets three times more accurate.
+    #[test]
+    fn the_intrinsic_laplacian_keeps_the_far_field_of_face_scans() {
+        let dir =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/faces");
+        // (file, source, mean error bound with intrinsic triangles, bound the mesh's own
+        // exceed, bound on the farthest distance's error). The range map keeps a region near
+        // its top left about 40% short (potpourri3d's robust heat: mean 0.014 there).
+        for (name, source, intrinsic_below, mesh_above, far_within) in [
+            ("facefuns_f26.ply", 1000, 0.012, 0.5, 0.01),
+            ("pymeshlab_face000_rangemap.ply", 0, 0.03, 0.06, 0.2),
+        ] {
+            let path = dir.join(name);
+            if !path.exists() {
+                eprintln!("skipping {name}: shared data not found");
+                continue;
+            }
+            let mesh = crate::io::read(&path).unwrap();
+            let [robust, far, far_exact] = error_against_exact(&mesh, source, true);
+            let [plain, _, _] = error_against_exact(&mesh, source, false);
+            eprintln!(
+                "{name} from {source}: mean relative error {robust:.4} (mesh triangles \
+                 {plain:.4}), farthest {far:.1} (exact {far_exact:.1})"
+            );
+            assert!(robust < intrinsic_below, "{robust}");
+            assert!(plain > mesh_above, "{plain}");
+            assert!(
+                (far / far_exact - 1.0).abs() < far_within,
+                "{far} vs {far_exact}"
+            );
+        }
     }
 
     /// Edge-graph Dijkstra: an upper bound of the geodesic distance.

@@ -128,20 +128,33 @@ pub fn solve_unshortened(
 fn check_points(mesh: &TriMesh, points: &[SurfacePoint], what: &str) -> Result<()> {
     let conn = mesh.connectivity();
     for p in points {
-        let ok = match *p {
-            SurfacePoint::Vertex(v) => {
-                (v as usize) < mesh.vertex_count() && !conn.is_unused_vertex(v)
+        let problem = match *p {
+            SurfacePoint::Vertex(v) if v as usize >= mesh.vertex_count() => Some(format!(
+                "vertex {v} does not exist (the mesh has {})",
+                mesh.vertex_count()
+            )),
+            SurfacePoint::Vertex(v) if conn.is_unused_vertex(v) => {
+                Some(format!("vertex {v} is used by no face"))
             }
-            SurfacePoint::Edge { edge, t } => {
-                (edge as usize) < conn.edge_count() && (0.0..=1.0).contains(&t)
+            SurfacePoint::Edge { edge, .. } if edge as usize >= conn.edge_count() => Some(format!(
+                "edge {edge} does not exist (the mesh has {})",
+                conn.edge_count()
+            )),
+            SurfacePoint::Edge { edge, t } if !(0.0..=1.0).contains(&t) => {
+                Some(format!("edge {edge}: parameter {t} is outside [0, 1]"))
             }
-            SurfacePoint::Face { face, bary } => {
-                (face as usize) < mesh.face_count() && bary.iter().all(|b| b.is_finite())
-            }
+            SurfacePoint::Face { face, .. } if face as usize >= mesh.face_count() => Some(format!(
+                "face {face} does not exist (the mesh has {})",
+                mesh.face_count()
+            )),
+            SurfacePoint::Face { face, bary } if !bary.iter().all(|b| b.is_finite()) => Some(
+                format!("face {face}: barycentric coordinates {bary:?} are not finite"),
+            ),
+            _ => None,
         };
-        if !ok {
+        if let Some(problem) = problem {
             return Err(crate::Error::InvalidInput(format!(
-                "{what} {p:?} is not a point of this mesh (out of range or on no face)"
+                "{what}: {problem}, so it is not a point of this mesh"
             )));
         }
     }

@@ -183,7 +183,7 @@ fn check_topology(mesh: &TriMesh, conn: &Connectivity) -> Result<()> {
     {
         return Err(Error::InvalidInput(format!(
             "exact geodesics need finite coordinates: vertex {v} is {:?}",
-            mesh.position(v)
+            mesh.position(v).to_array()
         )));
     }
     Ok(())
