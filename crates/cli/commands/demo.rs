@@ -250,10 +250,10 @@ fn face_text(face: &Face) -> String {
     ));
     if let Some(w) = &face.worst {
         text.push_str(&format!(
-            "  largest asymmetry {:.2} mm on the {:?} side near {}\n",
+            "  largest asymmetry {:.2} mm on the {:?} side, {}\n",
             w.asymmetry_mm,
             w.side,
-            w.landmark.as_deref().unwrap_or("-")
+            w.place()
         ));
     }
     text

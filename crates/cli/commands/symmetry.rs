@@ -192,7 +192,7 @@ fn text(r: &SymmetryReport, args: &SymmetryArgs) -> Result<String> {
     if let Some(w) = &r.worst {
         writeln!(
             s,
-            "  worst: the {} side stands out {:.3} mm at [{:.1}, {:.1}, {:.1}], near {}{}",
+            "  worst: the {} side stands out {:.3} mm at [{:.1}, {:.1}, {:.1}], {}",
             match w.side {
                 symmetry::Side::Left => "left",
                 symmetry::Side::Right => "right",
@@ -201,10 +201,7 @@ fn text(r: &SymmetryReport, args: &SymmetryArgs) -> Result<String> {
             w.position.x,
             w.position.y,
             w.position.z,
-            w.landmark.as_deref().unwrap_or("-"),
-            w.region
-                .as_ref()
-                .map_or(String::new(), |g| format!(" (region {g})"))
+            w.place()
         )?;
     }
     for out in [&args.output, &args.map_out].into_iter().flatten() {

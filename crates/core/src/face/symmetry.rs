@@ -255,12 +255,29 @@ pub struct Worst {
     pub asymmetry_mm: f64,
     /// The side it is on.
     pub side: Side,
-    /// The nearest landmark.
+    /// The nearest landmark, if one lies within 25 mm (on a life-size face).
     pub landmark: Option<String>,
     /// Euclidean distance to that landmark in mm.
     pub landmark_distance_mm: Option<f64>,
     /// The region disc it lies in, as `name_l` / `name_r` (the nearest centre if several).
     pub region: Option<String>,
+}
+
+impl Worst {
+    /// Where it is, for people: `near ch_l (region mouth_corner_l)`, or `away from the
+    /// landmarks` when none is near.
+    pub fn place(&self) -> String {
+        let near = self
+            .landmark
+            .as_ref()
+            .map_or("away from the landmarks".to_string(), |l| {
+                format!("near {l}")
+            });
+        match &self.region {
+            Some(region) => format!("{near} (region {region})"),
+            None => near,
+        }
+    }
 }
 
 /// The components of the Symmetry Index (`None` where nothing could be computed).
