@@ -90,6 +90,28 @@ fn bad_input_gives_one_error_line_and_a_failing_exit_code() {
     assert!(stderr(&o).contains("missing.obj"));
 }
 
+/// A file without faces (an empty OBJ) is reported by `info`, refused by everything else.
+#[test]
+fn a_mesh_without_faces_is_refused_except_by_info() {
+    let dir = tempfile::tempdir().unwrap();
+    let empty = dir.path().join("empty.obj");
+    std::fs::write(&empty, b"v 0 0 0\nv 1 0 0\n").unwrap();
+    let path = empty.to_str().unwrap();
+    let out = dir.path().join("out.ply");
+    assert!(trimetric(&["info", path]).status.success());
+    for args in [
+        vec!["curvature", path],
+        vec!["regions", path],
+        vec!["repair", path, "-o", out.to_str().unwrap()],
+        vec!["geodesic", path, "--from", "0"],
+    ] {
+        let o = trimetric(&args);
+        assert!(!o.status.success(), "{args:?}");
+        assert!(stderr(&o).contains("has no faces"), "{}", stderr(&o));
+        assert!(!out.exists(), "nothing written");
+    }
+}
+
 #[test]
 fn repair_and_convert_never_overwrite_the_input() {
     let dir = tempfile::tempdir().unwrap();

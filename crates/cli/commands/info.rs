@@ -28,7 +28,7 @@ pub struct InfoJson<'a> {
 }
 
 pub fn run(args: InfoArgs, mut steps: Steps) -> Result<()> {
-    let (mesh, _, read_seconds) = super::read(&args.mesh, &mut steps)?;
+    let (mesh, _, read_seconds) = super::read_any(&args.mesh, &mut steps)?;
     let (_, connectivity_seconds) = steps.run("building connectivity", || mesh.connectivity());
     let (report, validate_seconds) = steps.run("validating", || validate::validate(&mesh));
     drop(steps);

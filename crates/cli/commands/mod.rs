@@ -42,8 +42,22 @@ pub fn run(cli: Cli) -> Result<()> {
     }
 }
 
-/// Reads a mesh with its attributes as one progress step; returns the read time too.
+/// Reads a mesh with its attributes as one progress step; returns the read time too. A file
+/// without faces is refused: no command but `info` has anything to do with it.
 fn read(path: &Path, steps: &mut Steps) -> Result<(TriMesh, VertexAttributes, f64)> {
+    let read = read_any(path, steps)?;
+    if read.0.face_count() == 0 {
+        bail!(
+            "{}: the mesh has no faces ({} vertices), nothing to work on",
+            path.display(),
+            read.0.vertex_count()
+        );
+    }
+    Ok(read)
+}
+
+/// [`read`], accepting a mesh without faces.
+fn read_any(path: &Path, steps: &mut Steps) -> Result<(TriMesh, VertexAttributes, f64)> {
     let name = format!("reading {}", path.display());
     let (result, seconds) = steps.run(&name, || io::read_with_attributes(path));
     let (mesh, attributes) = result?;
