@@ -1,6 +1,8 @@
 //! `trimetric shape`: write an analytic test surface, optionally irregular and noisy, with its
 //! analytic curvatures.
 
+use std::path::Path;
+
 use anyhow::{bail, Result};
 use trimetric::face::synthetic::{Bump, SyntheticFace};
 use trimetric::io::{self, ScalarProperty, VertexAttributes};
@@ -39,16 +41,15 @@ pub fn run(args: ShapeArgs, mut steps: Steps) -> Result<()> {
              --truth-out work with icosphere, cylinder, torus, ellipsoid, saddle, paraboloid"
         );
     }
-    let outputs = super::given([
-        Some(Output::mesh("-o", &args.out.output)),
+    check_mesh_and(
+        &args.out.output,
         args.truth_out.as_deref().map(|path| Output {
             flag: "--truth-out",
             path,
             what: "the curvature truth",
             extensions: &["csv"],
         }),
-    ]);
-    super::check_outputs(&outputs, &[])?;
+    )?;
     let (generated, _) = steps.run("generating", || generate(&args, surface));
     let (clean, truth) = generated;
     let mesh = match noise {
@@ -136,16 +137,15 @@ fn face(args: &ShapeArgs, mut steps: Steps) -> Result<()> {
             })
         })
         .collect::<Result<Vec<_>>>()?;
-    let outputs = super::given([
-        Some(Output::mesh("-o", &args.out.output)),
+    check_mesh_and(
+        &args.out.output,
         args.landmarks_out.as_deref().map(|path| Output {
             flag: "--landmarks-out",
             path,
             what: "the landmarks",
             extensions: &["json"],
         }),
-    ]);
-    super::check_outputs(&outputs, &[])?;
+    )?;
     let spec = SyntheticFace {
         step: 10.0 / f64::from(args.resolution),
         bumps,
@@ -256,4 +256,10 @@ fn truth_csv((t, interior): &Truths) -> Result<String> {
         column("interior", &|v| f64::from(u8::from(interior[v]))),
     ];
     Ok(io::csv::to_string(&columns)?)
+}
+
+/// Checks the mesh output `-o` and the optional second output of a shape before generating.
+fn check_mesh_and(mesh: &Path, extra: Option<Output>) -> Result<()> {
+    let outputs = super::given([Some(Output::mesh("-o", mesh)), extra]);
+    super::check_outputs(&outputs, &[])
 }
