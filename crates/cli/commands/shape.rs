@@ -11,7 +11,7 @@ use trimetric::spatial::SurfaceIndex;
 use trimetric::TriMesh;
 
 use super::Output;
-use crate::cli::{ShapeArgs, ShapeKind};
+use crate::cli::{OutputArgs, ShapeArgs, ShapeKind};
 use crate::output;
 use crate::progress::Steps;
 
@@ -65,15 +65,7 @@ pub fn run(args: ShapeArgs, mut steps: Steps) -> Result<()> {
         None => clean,
     };
     // Build every output before writing any, so a failure writes nothing.
-    let mut files = vec![(
-        args.out.output.as_path(),
-        super::mesh_bytes(
-            &args.out.output,
-            args.out.ascii,
-            &mesh,
-            &VertexAttributes::none(),
-        )?,
-    )];
+    let mut files = vec![mesh_file(&args.out, &mesh)?];
     if let (Some(path), Some(truth)) = (&args.truth_out, &truth) {
         files.push((path, truth_csv(truth)?.into_bytes()));
     }
@@ -153,15 +145,7 @@ fn face(args: &ShapeArgs, mut steps: Steps) -> Result<()> {
     };
     let (mesh, _) = steps.run("generating", || spec.mesh());
     // Build every output before writing any, so a failure writes nothing.
-    let mut files = vec![(
-        args.out.output.as_path(),
-        super::mesh_bytes(
-            &args.out.output,
-            args.out.ascii,
-            &mesh,
-            &VertexAttributes::none(),
-        )?,
-    )];
+    let mut files = vec![mesh_file(&args.out, &mesh)?];
     let mut report = super::wrote(&args.out.output, &mesh);
     if let Some(path) = &args.landmarks_out {
         let index = SurfaceIndex::new(&mesh);
@@ -262,4 +246,10 @@ fn truth_csv((t, interior): &Truths) -> Result<String> {
 fn check_mesh_and(mesh: &Path, extra: Option<Output>) -> Result<()> {
     let outputs = super::given([Some(Output::mesh("-o", mesh)), extra]);
     super::check_outputs(&outputs, &[])
+}
+
+/// The shape's mesh file `-o`, serialised.
+fn mesh_file<'a>(out: &'a OutputArgs, mesh: &TriMesh) -> Result<(&'a Path, Vec<u8>)> {
+    let bytes = super::mesh_bytes(&out.output, out.ascii, mesh, &VertexAttributes::none())?;
+    Ok((out.output.as_path(), bytes))
 }
