@@ -54,7 +54,7 @@ pub const DEGENERACY_RATIO: f64 = 1e-3;
 
 /// The corner positions of face `f`, or `None` for a face that repeats a vertex (such faces
 /// have no area and take no part in any operator).
-fn usable_triangle(mesh: &TriMesh, f: usize) -> Option<[Vec3; 3]> {
+pub(crate) fn usable_triangle(mesh: &TriMesh, f: usize) -> Option<[Vec3; 3]> {
     let corners = mesh.faces()[f];
     (!has_repeated_index(corners)).then(|| mesh.triangle(f as u32))
 }

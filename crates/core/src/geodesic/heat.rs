@@ -69,7 +69,9 @@ use crate::cholesky::{CholeskyAnalysis, CholeskyFactor};
 use crate::error::{Error, Result};
 use crate::geodesic::DistanceField;
 use crate::intrinsic::IntrinsicTriangulation;
-use crate::laplacian::{lumped_mass_of, stiffness_triplets, triangle_cotangents, GradientOperator};
+use crate::laplacian::{
+    lumped_mass_of, stiffness_triplets, triangle_cotangents, usable_triangle, GradientOperator,
+};
 use crate::math::Vec3;
 use crate::mesh::{Connectivity, TriMesh, INVALID};
 use crate::surface_point::SurfacePoint;
@@ -480,10 +482,7 @@ impl Triangles {
             };
         }
         let shapes = (0..mesh.face_count())
-            .map(|f| {
-                let corners = mesh.faces()[f];
-                (!crate::validate::has_repeated_index(corners)).then(|| mesh.triangle(f as u32))
-            })
+            .map(|f| usable_triangle(mesh, f))
             .collect();
         Triangles {
             faces: mesh.faces().to_vec(),
