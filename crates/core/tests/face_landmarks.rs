@@ -269,3 +269,15 @@ fn a_landmark_far_from_the_surface_is_refused() {
         "{err}"
     );
 }
+
+/// The landmark file's `scale` (written by the scale search) must be a positive number.
+#[test]
+fn a_landmark_file_with_a_bad_scale_is_refused() {
+    let good = r#"{"units": "mm", "landmarks": {"prn": {"position": [0, 0, 0]}}, "scale": 2.5}"#;
+    assert_eq!(LandmarkSet::from_json(good).unwrap().scale, 2.5);
+    for bad in ["0", "-1", "-0.5"] {
+        let text = good.replace("2.5", bad);
+        let err = LandmarkSet::from_json(&text).unwrap_err().to_string();
+        assert!(err.contains("scale"), "{bad}: {err}");
+    }
+}

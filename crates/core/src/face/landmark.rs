@@ -179,6 +179,13 @@ impl LandmarkSet {
             ))
             .into());
         }
+        if !(set.scale.is_finite() && set.scale > 0.0) {
+            return Err(ParseError::whole(format!(
+                "scale must be a positive number, got {}",
+                set.scale
+            ))
+            .into());
+        }
         Ok(set)
     }
 
