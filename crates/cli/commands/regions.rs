@@ -122,10 +122,10 @@ fn text(
     let counts = seg.counts();
     let _ = writeln!(
         s,
-        "{} regions ({} before merging those under {:.4} units²): convex {}  concave {}  saddle {}  flat {}",
+        "{} regions ({} before merging those under {} units²): convex {}  concave {}  saddle {}  flat {}",
         seg.regions.len(),
         seg.initial_regions,
-        seg.min_area,
+        significant(seg.min_area),
         counts[0],
         counts[1],
         counts[2],
@@ -143,21 +143,21 @@ fn text(
         "  {:>4} {:<8} {:>8} {:>12} {:>10} {:>10}  centroid",
         "id", "class", "vertices", "area", "mean H", "mean K"
     );
-    let num = |x: Option<f64>| x.map_or("-".to_string(), |x| format!("{x:.4}"));
+    let num = |x: Option<f64>| x.map_or("-".to_string(), significant);
     for r in seg.regions.iter().take(LISTED) {
         let c = r.centroid;
         let _ = writeln!(
             s,
-            "  {:>4} {:<8} {:>8} {:>12.3} {:>10} {:>10}  {:.2}, {:.2}, {:.2}",
+            "  {:>4} {:<8} {:>8} {:>12} {:>10} {:>10}  {}, {}, {}",
             r.id,
             r.class.name(),
             r.vertices.len(),
-            r.area,
+            significant(r.area),
             num(r.mean_h),
             num(r.mean_k),
-            c.x,
-            c.y,
-            c.z
+            significant(c.x),
+            significant(c.y),
+            significant(c.z)
         );
     }
     if seg.regions.len() > LISTED {
@@ -167,4 +167,13 @@ fn text(
         let _ = writeln!(s, "wrote {}", out.display());
     }
     s
+}
+
+/// `x` with four significant digits (areas and coordinates in mm, cm or m alike).
+fn significant(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let decimals = (3 - x.abs().log10().floor() as i32).max(0) as usize;
+    format!("{x:.decimals$}")
 }
