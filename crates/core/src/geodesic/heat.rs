@@ -56,7 +56,13 @@
 //!   farthest distance is 34 mm instead of 285: the far heat is rounding noise),
 //!   facefuns_m46 0.78 → 0.0071, the raw range map 0.075 → 0.022, nefertiti 0.020 → 0.008,
 //!   laurana 0.020 → 0.009; spheres, stfaces, the bunny and fandisk unchanged (±0.001), in
-//!   the same time.
+//!   the same time. (These are without the straight-line floor below, which lifts the
+//!   collapsed f26 field to 0.13.)
+//! - **Straight-line floor**: every distance is raised to at least the straight-line distance
+//!   to the nearest source point, a lower bound of any path; next to the sources the heat
+//!   method falls below it (30 of the 162 vertices of a 2-subdivision icosphere, up to 19%
+//!   one edge from the source on a coarse sphere). On flat patches this makes the
+//!   underestimated distances exact.
 //!
 //! The heat decays roughly geometrically per edge ring, so on meshes with many thousands of
 //! rings between a source and the far side, `u` can underflow; the distance is then computed
@@ -274,7 +280,36 @@ impl HeatSolver {
         let impulses: Vec<Impulse> = sources.iter().map(|&s| self.impulse(s)).collect();
         let heat = self.diffuse(self.heat_vector(&impulses));
         let potential = self.integrate(&self.unit_direction_field(&heat));
-        DistanceField::new(self.shift_to_sources(potential, &impulses))
+        let shifted = self.shift_to_sources(potential, &impulses);
+        DistanceField::new(self.at_least_straight(shifted, &impulses))
+    }
+
+    /// Raises every distance to at least the straight-line distance to the nearest source
+    /// point, a lower bound of the geodesic one: next to a source the heat method falls below
+    /// it (measured: up to 19% one edge from a source on a coarse sphere, 32% on stfaces).
+    fn at_least_straight(&self, mut distance: Vec<f64>, impulses: &[Impulse]) -> Vec<f64> {
+        let points: Vec<Vec3> = (impulses.iter())
+            .map(|i| self.weighted_point(i.iter().map(|c| (c.vertex, c.weight))))
+            .collect();
+        distance
+            .par_iter_mut()
+            .zip(&self.positions)
+            .filter(|(d, _)| d.is_finite())
+            .for_each(|(d, &p)| {
+                let straight = points
+                    .iter()
+                    .map(|&s| s.distance(p))
+                    .fold(f64::INFINITY, f64::min);
+                *d = d.max(straight);
+            });
+        distance
+    }
+
+    /// The point `Σ w p_v` of vertex weights (a source's barycentric position).
+    fn weighted_point(&self, shares: impl Iterator<Item = (u32, f64)>) -> Vec3 {
+        shares.fold(Vec3::ZERO, |sum, (v, w)| {
+            sum + self.positions[v as usize] * w
+        })
     }
 
     /// The corners and heat shares of one source.
@@ -299,14 +334,11 @@ impl HeatSolver {
                 [(a, bary[0]), (b, bary[1]), (c, bary[2])]
             }
         };
-        let position = |v: u32| self.positions[v as usize];
-        let point = shares
-            .iter()
-            .fold(Vec3::ZERO, |sum, &(v, w)| sum + position(v) * w);
+        let point = self.weighted_point(shares.into_iter());
         shares.map(|(vertex, weight)| SourceCorner {
             vertex,
             weight,
-            distance: position(vertex).distance(point),
+            distance: self.positions[vertex as usize].distance(point),
         })
     }
 
@@ -937,6 +969,30 @@ mod tests {
         }
     }
 
+    /// No distance is shorter than the straight line from the nearest source (a lower bound
+    /// of every geodesic distance), next to the sources included.
+    #[test]
+    fn distances_are_at_least_the_straight_line() {
+        let sphere = shapes::icosphere(1.0, 2);
+        let grid = shapes::perturbed_plane_grid(12, 12, 1.0, 1.0, 0.3, 4);
+        for (mesh, sources) in [
+            (&sphere, vec![SurfacePoint::Vertex(0)]),
+            (
+                &grid,
+                vec![SurfacePoint::Vertex(20), SurfacePoint::Vertex(150)],
+            ),
+        ] {
+            let field = heat_distances(mesh, &sources, HeatOptions::default()).unwrap();
+            for v in 0..mesh.vertex_count() as u32 {
+                let straight = (sources.iter())
+                    .map(|s| s.position(mesh).distance(mesh.position(v)))
+                    .fold(f64::INFINITY, f64::min);
+                let d = field.get(v).unwrap();
+                assert!(d >= straight - 1e-12, "vertex {v}: {d} < {straight}");
+            }
+        }
+    }
+
     /// Every other face of a plane grid turned over: the operators are sums over faces that do
     /// not depend on the winding, so the field is the same.
     #[test]
@@ -1036,7 +1092,7 @@ mod tests {
         // exceed, bound on the farthest distance's error). The range map keeps a region near
         // its top left about 40% short (potpourri3d's robust heat: mean 0.014 there).
         for (name, source, intrinsic_below, mesh_above, far_within) in [
-            ("facefuns_f26.ply", 1000, 0.012, 0.5, 0.01),
+            ("facefuns_f26.ply", 1000, 0.012, 0.1, 0.01),
             ("pymeshlab_face000_rangemap.ply", 0, 0.03, 0.06, 0.2),
         ] {
             let path = dir.join(name);
