@@ -11,10 +11,11 @@ trimetric's `heat_timing` example so every tool reads the very same file; or, wi
 any mesh file (then errors are reported against trimetric instead of the great circle).
 
 Every tool uses t = h² (h = mean edge length): trimetric `HeatOptions::default()`
-(time_factor 1), libigl `heat_geodesics_precompute(V, F, h², data)`, potpourri3d
-`MeshHeatMethodDistanceSolver(V, F, t_coef=1)`, both with `use_robust=False` (the plain
-cotangent operators, as in trimetric and libigl) and with its default `use_robust=True`
-(intrinsic Delaunay retriangulation and mollification, a different discretisation).
+(time_factor 1, operators on the intrinsic Delaunay triangulation, like potpourri3d's robust
+mode; `--laplacian mesh` on the command line gives the plain cotangent operators), libigl
+`heat_geodesics_precompute(V, F, h², data)` (plain cotangent operators), potpourri3d
+`MeshHeatMethodDistanceSolver(V, F, t_coef=1)`, both with `use_robust=False` (plain) and with
+its default `use_robust=True` (intrinsic Delaunay retriangulation and mollification).
 
 Timing: `rounds` rounds; in each, every tool builds its solver once and computes distances
 from `sources` single vertices v = k·n/sources; reported are the median build time and the
