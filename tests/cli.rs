@@ -19,6 +19,18 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// The error output of a command that must fail (`context` names the case in messages).
+fn error_of(o: &Output, context: impl std::fmt::Debug) -> String {
+    assert!(!o.status.success(), "{context:?} succeeded");
+    stderr(o)
+}
+
+/// Asserts that a command failed with a message containing `needle`.
+fn fails_with(o: &Output, needle: &str) {
+    let err = error_of(o, needle);
+    assert!(err.contains(needle), "{err}");
+}
+
 fn sample() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("data/facefuns_f26.ply")
 }
@@ -106,8 +118,7 @@ fn a_mesh_without_faces_is_refused_except_by_info() {
         vec!["geodesic", path, "--from", "0"],
     ] {
         let o = trimetric(&args);
-        assert!(!o.status.success(), "{args:?}");
-        assert!(stderr(&o).contains("has no faces"), "{}", stderr(&o));
+        assert!(error_of(&o, &args).contains("has no faces"), "{args:?}");
         assert!(!out.exists(), "nothing written");
     }
 }
@@ -1170,12 +1181,7 @@ fn geodesic_no_shorten_keeps_the_traced_path() {
             method,
             "--no-shorten",
         ]);
-        assert!(!o.status.success(), "{method}");
-        assert!(
-            stderr(&o).contains("--no-shorten is not used by --method"),
-            "{}",
-            stderr(&o)
-        );
+        fails_with(&o, "--no-shorten is not used by --method");
     }
 }
 
@@ -1277,8 +1283,7 @@ fn failing_commands_with_several_outputs_write_nothing() {
     for (args, needles) in &cases {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
         let o = trimetric(&args);
-        assert!(!o.status.success(), "{args:?}");
-        let err = stderr(&o);
+        let err = error_of(&o, &args);
         assert!(err.starts_with("error: "), "{args:?}: {err}");
         assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
         for n in needles {
@@ -1354,8 +1359,7 @@ fn two_outputs_to_the_same_file_are_refused() {
     ];
     for args in cases {
         let o = trimetric(&args);
-        assert!(!o.status.success(), "{args:?}");
-        let err = stderr(&o);
+        let err = error_of(&o, &args);
         assert!(
             err.contains("two outputs to the same file"),
             "{args:?}: {err}"
@@ -1461,8 +1465,7 @@ fn out_of_range_and_unused_method_options_are_refused() {
     ];
     for (args, needle) in cases {
         let o = trimetric(&args);
-        assert!(!o.status.success(), "{args:?}");
-        let err = stderr(&o);
+        let err = error_of(&o, &args);
         assert!(err.starts_with("error: "), "{args:?}: {err}");
         assert!(err.contains(needle), "{args:?}: {err}");
         assert!(!err.contains("panicked"), "{err}");
@@ -1477,26 +1480,15 @@ fn geodesic_says_whether_a_vertex_is_unused_or_missing() {
     std::fs::write(&mesh, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 5 5\nf 1 2 3\n").unwrap();
     let m = mesh.to_str().unwrap();
     let o = trimetric(&["geodesic", m, "--from", "v0", "--to", "v3"]);
-    assert!(!o.status.success());
-    let err = stderr(&o);
+    let err = error_of(&o, "v3");
     assert!(err.contains("vertex 3 is used by no face"), "{err}");
     assert!(err.contains("--to"), "{err}");
     assert!(!err.contains("Vertex("), "{err}");
     let o = trimetric(&["geodesic", m, "--from", "v4"]);
-    assert!(!o.status.success());
-    let err = stderr(&o);
-    assert!(
-        err.contains("vertex 4 does not exist (the mesh has 4 vertices"),
-        "{err}"
-    );
+    fails_with(&o, "vertex 4 does not exist (the mesh has 4 vertices");
     if let Some(range_map) = shared("faces/pymeshlab_face000_rangemap.ply") {
         let o = trimetric(&["geodesic", range_map.to_str().unwrap(), "--from", "v369"]);
-        assert!(!o.status.success());
-        assert!(
-            stderr(&o).contains("vertex 369 is used by no face"),
-            "{}",
-            stderr(&o)
-        );
+        fails_with(&o, "vertex 369 is used by no face");
     }
 }
 
