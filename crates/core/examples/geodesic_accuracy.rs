@@ -9,10 +9,12 @@ use trimetric::geodesic::edge::{self, EdgeGraph};
 use trimetric::geodesic::DistanceField;
 use trimetric::{shapes, SurfacePoint, TriMesh};
 
-/// Mean and max relative error over vertices farther than `min_distance` from the source.
-fn errors(field: &DistanceField, truth: &[f64], min_distance: f64) -> (f64, f64) {
+/// Mean and max relative error, and the most negative signed relative error (how far the
+/// field falls below the truth), over vertices farther than `min_distance` from the source.
+fn errors(field: &DistanceField, truth: &[f64], min_distance: f64) -> (f64, f64, f64) {
     let mut sum = 0.0;
     let mut max: f64 = 0.0;
+    let mut below: f64 = 0.0;
     let mut n = 0;
     for (v, &t) in truth.iter().enumerate() {
         if t < min_distance {
@@ -21,12 +23,13 @@ fn errors(field: &DistanceField, truth: &[f64], min_distance: f64) -> (f64, f64)
         let Some(d) = field.get(v as u32) else {
             continue;
         };
-        let e = (d - t).abs() / t;
-        sum += e;
-        max = max.max(e);
+        let signed = (d - t) / t;
+        sum += signed.abs();
+        max = max.max(signed.abs());
+        below = below.min(signed);
         n += 1;
     }
-    (sum / n as f64, max)
+    (sum / n as f64, max, below)
 }
 
 fn report(name: &str, mesh: &TriMesh, source: u32, truth: &[f64]) {
@@ -36,7 +39,7 @@ fn report(name: &str, mesh: &TriMesh, source: u32, truth: &[f64]) {
     let graph = EdgeGraph::new(mesh);
     let d = edge::dijkstra(mesh, &graph, &src);
     let te = t.elapsed().as_secs_f64();
-    let (m, x) = errors(&d, truth, 3.0 * h);
+    let (m, x, _) = errors(&d, truth, 3.0 * h);
     println!(
         "{name:<28} {:>7} v  edge        mean {:.4}% max {:.4}%  {te:.3}s",
         mesh.vertex_count(),
@@ -57,7 +60,7 @@ fn report(name: &str, mesh: &TriMesh, source: u32, truth: &[f64]) {
         let t = Instant::now();
         let d = solver.distances(&src);
         let ts = t.elapsed().as_secs_f64();
-        let (m, x) = errors(&d, truth, 3.0 * h);
+        let (m, x, below) = errors(&d, truth, 3.0 * h);
         // Trace paths to 20 spread-out targets and compare their length with the truth.
         let mut worst: f64 = 0.0;
         let mut mean = 0.0;
@@ -74,7 +77,7 @@ fn report(name: &str, mesh: &TriMesh, source: u32, truth: &[f64]) {
                 count += 1;
             }
         }
-        println!("{name:<28} {:>7} v  directions k={rings} mean {:.4}% max {:.4}%  build {tb:.3}s solve {ts:.3}s residual {:.1e}  paths {count}: mean {:.3}% max {:.3}%", mesh.vertex_count(), 100.0 * m, 100.0 * x, solver.fixed_point_residual(&src, &d), 100.0 * mean / count.max(1) as f64, 100.0 * worst);
+        println!("{name:<28} {:>7} v  directions k={rings} mean {:.4}% max {:.4}% lowest {:+.3}%  build {tb:.3}s solve {ts:.3}s residual {:.1e}  paths {count}: mean {:.3}% max {:.3}%", mesh.vertex_count(), 100.0 * m, 100.0 * x, 100.0 * below, solver.fixed_point_residual(&src, &d), 100.0 * mean / count.max(1) as f64, 100.0 * worst);
     }
 }
 
@@ -108,6 +111,14 @@ fn great_circle(mesh: &TriMesh) -> Vec<f64> {
 fn main() {
     report_scan("../shared/data/faces/facefuns_f26.ply", 100);
     report_scan("../shared/data/faces/stfaces_neutral.ply", 1000);
+    for general in [
+        "fandisk.obj",
+        "spot_low_resolution.obj",
+        "bunny-manifold.obj",
+    ] {
+        report_scan(&format!("../shared/data/general/{general}"), 0);
+    }
+    report_scan("../shared/data/faces/demosthenes-low-res.obj", 0);
     for s in [5, 6] {
         let mesh = shapes::icosphere(1.0, s);
         report(&format!("icosphere {s}"), &mesh, 0, &great_circle(&mesh));

@@ -2,10 +2,10 @@
 //! directions**.
 //!
 //! At a vertex `s` the admissible directions `l` end on the edges of its ring cluster of order
-//! `k` ([`crate::mesh::ClusterBuilder`]); the potential at an end point `s + l` on edge `(a, b)`
+//! `k` ([`crate::mesh::ClusterBuilder`]); the potential at an end point `p(t)` of edge `(a, b)`
 //! is the linear interpolation of `d(a)` and `d(b)`:
 //!
-//! `d(s) = min over cluster edges (a, b), t ∈ [0, 1] of { (1 − t) d(a) + t d(b) + |s − p(t)| }`.
+//! `d(s) = min over cluster edges (a, b), t ∈ [0, 1] of { (1 − t) d(a) + t d(b) + |l(t)| }`.
 //!
 //! This is a semi-Lagrangian (Hopf–Lax) update of the eikonal equation `|∇d| = 1`. The paper
 //! samples `t` at a finite number of directions per edge; we also offer the limit of
@@ -13,13 +13,19 @@
 //! minimiser solves `δ + (x − x_s)/√((x − x_s)² + h²) = 0` with `δ` the slope of `d` along the
 //! edge), which is both faster and more accurate.
 //!
-//! **Admissible directions.** A direction is admissible only if its chord is not much shorter
-//! than the way to its end along the surface ([`MIN_CHORD_RATIO`]). Real scans have folds
-//! (crumpled rims, slivers, thin features) where vertices two rings apart are close in space
-//! but far along the surface; there the paper's chords cut through space and the potential
-//! drops far below the geodesic distance. Measured on `facefuns_f26` from a rim vertex against
-//! a converged Steiner-point solution: mean signed error −3.5% and −40% at worst without the
-//! rule, −0.06% mean with it (k = 2); on smooth spheres and planes nothing changes.
+//! **Directions are measured on the surface.** In the paper `|l|` is the 3-D chord from `s`
+//! to `p(t)`. Beyond the faces around `s` the chord leaves the surface: across a crease, a
+//! fold or a coarse, strongly curved patch it is shorter than any way along the surface, and
+//! the potential fell below the exact distance (from vertex 0, k = 2, worst vertex: fandisk
+//! −5.5%, facefuns_f26 −6.2%, demosthenes −6.8%). Here `|l|` is the length of the straight
+//! line in the unfolding of the faces between `s` and `p(t)`: the surface's own distance,
+//! equal to the chord inside one face and on flat patches. The light from `s` is carried face
+//! by face across the cluster (the beam geometry of window propagation); what of each cluster
+//! edge it reaches is that edge's *view* from `s`. Parts of edges it cannot reach straight
+//! (behind a vertex, across a hole) are reached through the potential of the vertices they
+//! hide behind. Every candidate is then a real surface path plus an interpolated potential;
+//! the worst vertices above became −1.1%, −0.29% and −0.85%, and k = 3 is now the most
+//! accurate order on real meshes too (`examples/geodesic_accuracy.rs`).
 //!
 //! The fixed point of the paper's iteration is computed by one label-correcting sweep in order
 //! of increasing potential (Dijkstra-like, with re-insertion when a value improves, and
@@ -33,6 +39,7 @@
 
 use rayon::prelude::*;
 
+use crate::geodesic::beam::{apex_in_frame, Beam, SideLight, P2};
 use crate::geodesic::edge::seed_vertices;
 use crate::geodesic::queue::RadixQueue;
 use crate::geodesic::{DistanceField, SurfacePath};
@@ -83,107 +90,220 @@ pub struct DirectionSolver<'a> {
     longest_edge: f64,
     /// The mesh's mean edge length, the unit of [`DirectionOptions::exact_start`].
     mean_edge: f64,
-    /// For each vertex, the edges of its ring cluster (CSR).
-    stencil_offsets: Vec<u32>,
-    stencil_edges: Vec<u32>,
-    /// For each edge, the vertices whose cluster contains it (CSR).
+    /// For each edge, the vertices that see it in their clusters (CSR), one entry per
+    /// [`View`] (a vertex may see an edge along two ways round a vertex).
     dependent_offsets: Vec<u32>,
     dependents: Vec<u32>,
-    /// The distance from each entry of `dependents` to its edge, rounded down: with the
-    /// smaller end value it bounds the edge's candidate from below.
+    /// What each entry of `dependents` sees of its edge.
+    sights: Vec<View>,
+    /// The distance from each entry of `dependents` to the part of the edge it sees, rounded
+    /// down: with the smaller end value it bounds the entry's candidate from below.
     gaps: Vec<f32>,
     /// Edges incident to each vertex (CSR), to find what a settled vertex changes.
     incident_offsets: Vec<u32>,
     incident: Vec<u32>,
 }
 
-/// A direction may not be much shorter than the way along the surface: an end vertex `w`
-/// whose chord `|v − w|` is below this fraction of the edge-path distance inside the cluster
-/// lies across a fold (crumpled scan rims, slivers, thin features), and the chord would cut
-/// through space. On a smooth triangulation the ratio stays above about 0.85.
-pub const MIN_CHORD_RATIO: f64 = 0.7;
-
-/// The cluster edges whose end points are reachable by admissible directions from `v`
-/// (see [`MIN_CHORD_RATIO`]), without the spokes `(v, w)`: along a spoke the potential is
-/// linear in `t`, so it offers only `d(v)` or `d(w) + |v − w|`, and the rim edge `(w, w')` of
-/// a face `(v, w, w')` offers the latter too (neighbours are always admissible: their chord
-/// is their path). `local` maps vertices to cluster positions; it is all `u32::MAX` on entry
-/// and on return.
-fn admissible_edges(
-    mesh: &TriMesh,
-    lengths: &[EdgeLength],
-    v: u32,
-    cluster: &RingCluster,
-    local: &mut [u32],
-) -> Vec<u32> {
-    let conn = mesh.connectivity();
-    for (i, &w) in cluster.vertices.iter().enumerate() {
-        local[w as usize] = i as u32;
-    }
-    let path = cluster_path_lengths(conn, lengths, cluster, local);
-    let centre = mesh.position(v);
-    let admissible: Vec<bool> = cluster
-        .vertices
-        .iter()
-        .zip(&path)
-        .map(|(&w, &p)| centre.distance(mesh.position(w)) >= MIN_CHORD_RATIO * p)
-        .collect();
-    let edges = cluster
-        .edges
-        .iter()
-        .copied()
-        .filter(|&e| {
-            let ends = conn.edge_vertices(e);
-            !ends.contains(&v) && ends.iter().all(|&w| admissible[local[w as usize] as usize])
-        })
-        .collect();
-    for &w in &cluster.vertices {
-        local[w as usize] = u32::MAX;
-    }
-    edges
+/// What the centre `s` of a cluster sees of one cluster edge: the part `[lo, hi]` of the edge
+/// reached by straight lines in the unfolding of the faces between them, with `s` unfolded to
+/// `foot` along the edge's line (from its first vertex) and `height` off it. All in units of
+/// the edge's length. The ends of the part are `f32` (24 bytes a view): they only decide
+/// which points count as seen, to a relative 2⁻²⁴, while the length of every direction comes
+/// from `foot` and `height` in full precision (so on flat patches it is the chord exactly).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct View {
+    foot: f64,
+    height: f64,
+    lo: f32,
+    hi: f32,
 }
 
-/// Edge-path distance from the centre to every cluster vertex along the cluster's own edges
-/// (Bellman–Ford sweeps over the few dozen edges until nothing changes; the sweeps follow
-/// the ring order, so two or three suffice).
-fn cluster_path_lengths(
-    conn: &Connectivity,
-    lengths: &[EdgeLength],
-    cluster: &RingCluster,
-    local: &[u32],
-) -> Vec<f64> {
-    let mut dist = vec![f64::INFINITY; cluster.vertices.len()];
-    dist[0] = 0.0;
-    for _ in 0..cluster.vertices.len() {
-        let mut changed = false;
-        for &e in &cluster.edges {
-            let [a, b] = conn.edge_vertices(e);
-            let (i, j) = (local[a as usize] as usize, local[b as usize] as usize);
-            let l = lengths[e as usize].value;
-            if dist[i] + l < dist[j] {
-                dist[j] = dist[i] + l;
-                changed = true;
-            } else if dist[j] + l < dist[i] {
-                dist[i] = dist[j] + l;
-                changed = true;
+impl View {
+    /// The whole edge `ab` seen straight from `s` (in 3-D, as inside one face).
+    fn straight(s: Vec3, a: Vec3, b: Vec3, length: EdgeLength) -> View {
+        let (q, e) = (s - a, b - a);
+        let scale = length.inverse * length.inverse;
+        View {
+            foot: q.dot(e) * scale,
+            height: q.cross(e).norm() * scale,
+            lo: 0.0,
+            hi: 1.0,
+        }
+    }
+
+    /// The part of the edge seen, `[lo, hi]`.
+    fn seen(&self) -> [f64; 2] {
+        [self.lo.into(), self.hi.into()]
+    }
+
+    /// The length of the direction to the point `t` of the edge.
+    #[inline]
+    fn reach(&self, t: f64, length: f64) -> f64 {
+        let dx = t - self.foot;
+        length * (dx * dx + self.height * self.height).sqrt()
+    }
+
+    /// The distance from the centre to the part of the edge it sees, rounded down to `f32`.
+    fn gap(&self, length: f64) -> f32 {
+        let [lo, hi] = self.seen();
+        let gap = self.reach(self.foot.clamp(lo, hi), length);
+        // Rounding to nearest moves by at most 2⁻²⁴ relative; shrinking first keeps it below.
+        (gap * (1.0 - 1e-6)) as f32
+    }
+}
+
+/// A cluster of more than this many sights per face is cut short (a guard: light crosses
+/// each face a few times at most, unless it winds round a needle-sharp vertex).
+const MAX_SIGHTS_PER_FACE: usize = 32;
+
+/// What the unfolding of faces needs of the mesh.
+struct Unfolding<'m> {
+    mesh: &'m TriMesh,
+    lengths: &'m [EdgeLength],
+    /// The third corner of each half-edge's face in the half-edge's frame.
+    apex: Vec<P2>,
+}
+
+impl<'m> Unfolding<'m> {
+    fn new(mesh: &'m TriMesh, lengths: &'m [EdgeLength]) -> Self {
+        let conn = mesh.connectivity();
+        let apex = (0..conn.halfedge_count() as u32)
+            .into_par_iter()
+            .map(|h| apex_in_frame(mesh, conn, h))
+            .collect();
+        Unfolding {
+            mesh,
+            lengths,
+            apex,
+        }
+    }
+
+    /// The sights of `v` over its cluster (the one `builder` built last, of `faces` faces),
+    /// without the spokes `(v, w)`: along a spoke the potential is linear in `t`, so it offers
+    /// only `d(v)` or `d(w) + |v − w|`, and the rim edge `(w, w')` of a face `(v, w, w')`
+    /// offers the latter too. The light from `v` through the rim edge of each face at `v` is
+    /// carried across the cluster's faces (not back into the faces at `v`, and not across
+    /// boundary, non-manifold or inconsistently oriented edges); every edge it falls on is
+    /// seen.
+    fn cluster_sights(
+        &self,
+        v: u32,
+        builder: &ClusterBuilder,
+        faces: usize,
+        out: &mut Vec<(u32, View)>,
+        stack: &mut Vec<(u32, SideLight)>,
+    ) {
+        let conn = self.mesh.connectivity();
+        let length = |h: u32| conn.edge(h).map(|e| self.lengths[e as usize].value);
+        out.clear();
+        stack.clear();
+        for &h in conn.outgoing(v) {
+            let rim = conn.next(h);
+            if let Some(len) = length(rim) {
+                let src = self.apex[rim as usize];
+                stack.push((
+                    rim,
+                    SideLight {
+                        src,
+                        lo: 0.0,
+                        hi: len,
+                    },
+                ));
             }
         }
-        if !changed {
-            break;
+        while let Some((g, light)) = stack.pop() {
+            let (Some(e), Some(len)) = (conn.edge(g), length(g)) else {
+                continue;
+            };
+            if len == 0.0 {
+                continue;
+            }
+            out.push((e, sight_on_edge(conn, g, e, len, &light)));
+            if out.len() > MAX_SIGHTS_PER_FACE * faces {
+                break;
+            }
+            let Some(t) = conn.twin(g) else {
+                continue;
+            };
+            let face = conn.face(t);
+            let corners = [t, conn.next(t), conn.prev(t)].map(|k| conn.origin(k));
+            if !builder.has_face(face) || corners.contains(&v) {
+                continue;
+            }
+            let beam = Beam {
+                src: [len - light.src[0], -light.src[1]],
+                lo: len - light.hi,
+                hi: len - light.lo,
+                sigma: 0.0,
+            };
+            let c = self.apex[t as usize];
+            if beam.src[1] >= 0.0 || c[1] <= 0.0 {
+                continue; // the centre on the edge's line, or a flat face: no light enters
+            }
+            let sides = [conn.prev(t), conn.next(t)];
+            let (Some(before), Some(after)) = (length(sides[0]), length(sides[1])) else {
+                continue;
+            };
+            let lights = beam.sides(len, c, beam.through(c), [before, after]);
+            for (side, light) in sides.into_iter().zip(lights) {
+                if let Some(light) = light {
+                    stack.push((side, light));
+                }
+            }
         }
     }
-    dist
 }
 
-/// A CSR table from lists.
-fn csr(lists: impl Iterator<Item = Vec<u32>>) -> (Vec<u32>, Vec<u32>) {
-    let mut offsets = vec![0u32];
-    let mut entries = Vec::new();
-    for l in lists {
-        entries.extend_from_slice(&l);
-        offsets.push(entries.len() as u32);
+/// The light on half-edge `g` (of edge `e`, length `len`; source in `g`'s frame) as a sight
+/// of `e` in the frame of the edge's first vertex.
+fn sight_on_edge(conn: &Connectivity, g: u32, e: u32, len: f64, light: &SideLight) -> View {
+    let forward = conn.origin(g) == conn.edge_vertices(e)[0];
+    let (foot, lo, hi) = if forward {
+        (light.src[0], light.lo, light.hi)
+    } else {
+        (len - light.src[0], len - light.hi, len - light.lo)
+    };
+    let fraction = |x: f64| x / len;
+    View {
+        foot: fraction(foot),
+        height: fraction(light.src[1].abs()),
+        lo: fraction(lo).clamp(0.0, 1.0) as f32,
+        hi: fraction(hi).clamp(0.0, 1.0) as f32,
     }
-    (offsets, entries)
+}
+
+/// The sights of every vertex grouped by edge: the offsets of each edge's entries, and for
+/// each entry its vertex, its view and its gap. One pass into the final arrays: on a machine
+/// where first touching memory is slow, every intermediate copy of millions of sights shows.
+fn group_by_edge(
+    per_vertex: &[Vec<(u32, View)>],
+    lengths: &[EdgeLength],
+) -> (Vec<u32>, Vec<u32>, Vec<View>, Vec<f32>) {
+    let mut offsets = vec![0u32; lengths.len() + 1];
+    for &(e, _) in per_vertex.iter().flatten() {
+        offsets[e as usize + 1] += 1;
+    }
+    for e in 0..lengths.len() {
+        offsets[e + 1] += offsets[e];
+    }
+    let total = offsets[lengths.len()] as usize;
+    let mut fill = offsets.clone();
+    let (mut vertices, mut views, mut gaps) = (
+        vec![0; total],
+        vec![View::default(); total],
+        vec![0.0; total],
+    );
+    for (v, list) in per_vertex.iter().enumerate() {
+        for &(e, view) in list {
+            let slot = &mut fill[e as usize];
+            let k = *slot as usize;
+            *slot += 1;
+            vertices[k] = v as u32;
+            views[k] = view;
+            gaps[k] = view.gap(lengths[e as usize].value);
+        }
+    }
+    (offsets, vertices, views, gaps)
 }
 
 /// The inverse of a CSR relation from `0..rows` to `0..columns`.
@@ -247,20 +367,6 @@ fn exact_on_part(
         .collect()
 }
 
-/// The distance from `s` to the segment `ab`, rounded down to `f32`.
-fn gap_below(s: Vec3, a: Vec3, b: Vec3) -> f32 {
-    let e = b - a;
-    let length_squared = e.dot(e);
-    let t = if length_squared > 0.0 {
-        ((s - a).dot(e) / length_squared).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let gap = s.distance(a.lerp(b, t));
-    // Rounding to nearest moves by at most 2⁻²⁴ relative; shrinking first keeps it below.
-    (gap * (1.0 - 1e-6)) as f32
-}
-
 /// An edge's length and its inverse, kept per edge for the minimisation.
 #[derive(Clone, Copy, Debug)]
 struct EdgeLength {
@@ -294,75 +400,80 @@ pub(crate) fn edge_minimum(
     db: f64,
     samples: Option<u32>,
 ) -> Option<(f64, f64)> {
-    minimum_on_edge(s, [a, b], EdgeLength::of(a.distance(b)), [da, db], samples)
+    let length = EdgeLength::of(a.distance(b));
+    if length.value == 0.0 {
+        return [da, db]
+            .into_iter()
+            .filter(|d| d.is_finite())
+            .reduce(f64::min)
+            .map(|d| (d + s.distance(a), 0.0));
+    }
+    minimum_in_view(View::straight(s, a, b, length), length, [da, db], samples)
 }
 
-/// [`edge_minimum`] with the edge's length known.
+/// Minimises `(1 − t) da + t db + |l(t)|` over the part `t ∈ [lo, hi]` of an edge (of
+/// positive length) that `view` sees, with `|l(t)|` the length of the direction to `t`;
+/// returns the value and `t`. An infinite end value allows only the other end, if seen.
 #[inline]
-fn minimum_on_edge(
-    s: Vec3,
-    [a, b]: [Vec3; 2],
+fn minimum_in_view(
+    view: View,
     length: EdgeLength,
     [da, db]: [f64; 2],
     samples: Option<u32>,
 ) -> Option<(f64, f64)> {
+    let at = |t: f64| value_at(view, length, [da, db], t);
+    let [lo, hi] = view.seen();
     match (da.is_finite(), db.is_finite()) {
         (false, false) => return None,
-        (true, false) => return Some((da + s.distance(a), 0.0)),
-        (false, true) => return Some((db + s.distance(b), 1.0)),
+        (true, false) => return (lo == 0.0).then(|| (da + view.reach(0.0, length.value), 0.0)),
+        (false, true) => return (hi == 1.0).then(|| (db + view.reach(1.0, length.value), 1.0)),
         _ => {}
     }
-    let value = |t: f64| da + t * (db - da) + s.distance(a.lerp(b, t));
     if let Some(n) = samples {
         let n = n.max(1);
         return (0..=n)
-            .map(|i| i as f64 / n as f64)
-            .map(|t| (value(t), t))
+            .map(|i| f64::from(i) / f64::from(n))
+            .filter(|&t| t >= lo && t <= hi)
+            .map(at)
             .min_by(|x, y| x.0.total_cmp(&y.0));
     }
-    if length.value == 0.0 {
-        return Some((da.min(db) + s.distance(a), 0.0));
-    }
-    Some(continuous_edge_minimum(s, [a, b], length, [da, db]))
+    Some(continuous_minimum(view, length, [da, db]))
 }
 
-/// [`edge_minimum`] over the whole edge (finite ends, positive length). With `x` the
-/// position along the edge, `x_s` and `h` the foot and height of `s`, and `δ` the slope of
-/// the potential, the minimiser is `x = x_s − δ h / √(1 − δ²)` when `|δ| < 1`, where the value
-/// is `d(a) + δ x_s + h √(1 − δ²)`; otherwise, or when `x` leaves the edge, it is an end.
+/// The interpolated potential at `t` plus the length of the direction there, and `t`.
+#[inline(always)]
+fn value_at(view: View, length: EdgeLength, [da, db]: [f64; 2], t: f64) -> (f64, f64) {
+    (da + t * (db - da) + view.reach(t, length.value), t)
+}
+
+/// [`minimum_in_view`] over all directions (finite ends). With `x` the position along the
+/// edge, `x_s` and `h` the foot and height of the unfolded centre, and `δ` the slope of the
+/// potential, the minimiser is `x = x_s − δ h / √(1 − δ²)` when `|δ| < 1`, where the value is
+/// `d(a) + δ x_s + h √(1 − δ²)`; otherwise, or when `x` leaves the part seen, it is an end of
+/// that part (the function is convex).
 #[inline]
-fn continuous_edge_minimum(
-    s: Vec3,
-    [a, b]: [Vec3; 2],
-    length: EdgeLength,
-    [da, db]: [f64; 2],
-) -> (f64, f64) {
-    let EdgeLength {
-        value: len,
-        inverse,
-    } = length;
-    let (q, e) = (s - a, b - a);
-    let xs = q.dot(e) * inverse;
-    let slope = (db - da) * inverse;
-    if slope.abs() < 1.0 {
-        let h = q.cross(e).norm() * inverse;
-        let c = (1.0 - slope * slope).sqrt();
-        // x < 0 or x > len, multiplied through by c > 0.
-        let offset = slope * h;
-        if offset > xs * c {
-            return (da + q.norm(), 0.0);
-        }
-        if offset < (xs - len) * c {
-            return (db + s.distance(b), 1.0);
-        }
-        let x = xs - offset / c;
-        return (da + slope * xs + h * c, x * inverse);
+fn continuous_minimum(view: View, length: EdgeLength, [da, db]: [f64; 2]) -> (f64, f64) {
+    let at = |t: f64| value_at(view, length, [da, db], t);
+    let slope = (db - da) * length.inverse;
+    let [lo, hi] = view.seen();
+    if slope >= 1.0 {
+        return at(lo);
     }
-    if slope > 0.0 {
-        (da + q.norm(), 0.0)
-    } else {
-        (db + s.distance(b), 1.0)
+    if slope <= -1.0 {
+        return at(hi);
     }
+    let (xs, h) = (view.foot * length.value, view.height * length.value);
+    let c = (1.0 - slope * slope).sqrt();
+    // x < lo or x > hi, multiplied through by c > 0.
+    let offset = slope * h;
+    if offset > (xs - lo * length.value) * c {
+        return at(lo);
+    }
+    if offset < (xs - hi * length.value) * c {
+        return at(hi);
+    }
+    let x = xs - offset / c;
+    (da + slope * xs + h * c, x * length.inverse)
 }
 
 impl<'a> DirectionSolver<'a> {
@@ -386,37 +497,30 @@ impl<'a> DirectionSolver<'a> {
             .map(|e| conn.edge_vertices(e))
             .collect();
         let edge_lengths = edge_lengths(mesh);
-        let clusters: Vec<Vec<u32>> = (0..mesh.vertex_count() as u32)
+        let unfolding = Unfolding::new(mesh, &edge_lengths);
+        let per_vertex: Vec<Vec<(u32, View)>> = (0..mesh.vertex_count() as u32)
             .into_par_iter()
             // Each job starts a builder with mesh-sized stamps: few, long jobs.
             .with_min_len(1024)
             .map_init(
                 || {
-                    let local = vec![u32::MAX; mesh.vertex_count()];
-                    (ClusterBuilder::new(conn), RingCluster::default(), local)
+                    let cluster = RingCluster::default();
+                    (ClusterBuilder::new(conn), cluster, Vec::new(), Vec::new())
                 },
-                |(builder, cluster, local), v| {
+                |(builder, cluster, sights, stack), v| {
                     if !active(v) {
                         return Vec::new();
                     }
                     builder.build(conn, v, rings, cluster);
-                    admissible_edges(mesh, &edge_lengths, v, cluster, local)
+                    unfolding.cluster_sights(v, builder, cluster.faces.len(), sights, stack);
+                    sights.clone()
                 },
             )
             .collect();
-        let (stencil_offsets, stencil_edges) = csr(clusters.into_iter());
-        let (dependent_offsets, dependents) =
-            invert(&stencil_offsets, &stencil_edges, conn.edge_count());
+        let (dependent_offsets, dependents, sights, gaps) =
+            group_by_edge(&per_vertex, &edge_lengths);
+        drop(per_vertex);
         let longest_edge = edge_lengths.iter().map(|l| l.value).fold(0.0, f64::max);
-        let gaps = (0..conn.edge_count() as u32)
-            .into_par_iter()
-            .flat_map_iter(|e| {
-                let [a, b] = edge_ends[e as usize].map(|i| mesh.position(i));
-                dependents[range(&dependent_offsets, e)]
-                    .iter()
-                    .map(move |&v| gap_below(mesh.position(v), a, b))
-            })
-            .collect();
         let (incident_offsets, incident) = {
             let flat: Vec<u32> = edge_ends.iter().flatten().copied().collect();
             let pairs: Vec<u32> = (0..=flat.len() as u32).step_by(2).collect();
@@ -431,10 +535,9 @@ impl<'a> DirectionSolver<'a> {
             edge_lengths,
             longest_edge,
             mean_edge: mesh.mean_edge_length(),
-            stencil_offsets,
-            stencil_edges,
             dependent_offsets,
             dependents,
+            sights,
             gaps,
             incident_offsets,
             incident,
@@ -446,15 +549,13 @@ impl<'a> DirectionSolver<'a> {
         self.options
     }
 
-    /// Best value for vertex `v` from cluster edge `e`.
-    fn update(&self, dist: &[f64], v: u32, e: u32) -> Option<f64> {
-        let [a, b] = self.edge_ends[e as usize];
-        let p = |i: u32| self.mesh.position(i);
-        minimum_on_edge(
-            p(v),
-            [p(a), p(b)],
+    /// Best value for the vertex of entry `k` of `dependents` from its sight of edge `e`,
+    /// whose ends have the potentials `ends`.
+    fn update(&self, k: usize, e: u32, ends: [f64; 2]) -> Option<f64> {
+        minimum_in_view(
+            self.sights[k],
             self.edge_lengths[e as usize],
-            [dist[a as usize], dist[b as usize]],
+            ends,
             self.options.directions_per_edge,
         )
         .map(|(value, _)| value)
@@ -562,17 +663,18 @@ impl<'a> DirectionSolver<'a> {
     /// the edge, `d(u) + |w − u|` (Dijkstra's step: the end of the spoke, which the rim edges
     /// of `w`'s cluster at `u` also offer, so it is one of the paper's candidates; it gives
     /// every vertex next to the front a key). An edge whose other end lies outside the region
-    /// is never completed: its minimum is its end `u`, offered to its dependents at once as
-    /// `d(u) + |v − u|`. An edge's candidate for `v` is at least its smaller end value plus the
-    /// distance from `v` to the edge (the stored gap), so where that bound is not below `d(v)`
+    /// is never completed: its minimum is its end `u`, offered to its dependents that see `u`
+    /// at once as `d(u) + |l|`. An edge's candidate for `v` is at least its smaller end value
+    /// plus the length of the shortest direction to it (the stored gap), so where that bound is
+    /// not below `d(v)`
     /// the edge is skipped: it cannot lower `v` now, nor later, since values only drop (this is
     /// Dijkstra's shortcut where it is safe). So every cluster edge is minimised for every
     /// dependent at the last pop of its later end, with both values final, or is proven unable
     /// to lower it, and no further sweep over the mesh is needed to reach the fixed point.
     /// Measured on the 40k icosphere (k = 2), this, the gaps, leaving out the spokes
-    /// ([`admissible_edges`]) and the local exact start take the solve from 197 to about
-    /// 45 ms against minimising every edge at both pops and checking the fixed point
-    /// afterwards; the values are the same to the last bit.
+    /// ([`Unfolding::cluster_sights`]) and the local exact start took the solve from 197 to
+    /// about 45 ms against minimising every edge at both pops and checking the fixed point
+    /// afterwards, with the same values to the last bit.
     fn propagate(&self, dist: &mut [f64], queue: &mut RadixQueue<(u32, f64)>, active: &[bool]) {
         let mut popped = vec![false; dist.len()];
         while let Some((_, (u, key))) = queue.pop() {
@@ -594,23 +696,21 @@ impl<'a> DirectionSolver<'a> {
                     }
                     continue;
                 }
-                let entries = range(&self.dependent_offsets, e);
-                for (&v, &gap) in self.dependents[entries.clone()]
-                    .iter()
-                    .zip(&self.gaps[entries])
-                {
+                let ends = if !both {
+                    // Only the popped end is known: the edge offers its dependents that end.
+                    [a, b].map(|x| if x == u { key } else { f64::INFINITY })
+                } else {
+                    [dist[a as usize], dist[b as usize]]
+                };
+                let nearest = ends[0].min(ends[1]);
+                for k in range(&self.dependent_offsets, e) {
+                    let v = self.dependents[k];
                     let current = dist[v as usize];
-                    let nearest = if both { key.min(dist[w as usize]) } else { key };
-                    if nearest + f64::from(gap) >= current || !active[v as usize] {
+                    if nearest + f64::from(self.gaps[k]) >= current || !active[v as usize] {
                         continue;
                     }
-                    let candidate = if both {
-                        let Some(c) = self.update(dist, v, e) else {
-                            continue;
-                        };
-                        c
-                    } else {
-                        key + self.mesh.position(v).distance(self.mesh.position(u))
+                    let Some(candidate) = self.update(k, e, ends) else {
+                        continue;
                     };
                     if candidate < current && current - candidate > 1e-14 * candidate {
                         dist[v as usize] = candidate;
@@ -626,12 +726,20 @@ impl<'a> DirectionSolver<'a> {
         self.region.as_ref().is_none_or(|a| a[v as usize])
     }
 
-    /// The paper's update at `v`: the minimum over all edges of its cluster.
-    fn stencil_minimum(&self, dist: &[f64], v: u32) -> f64 {
-        self.stencil_edges[range(&self.stencil_offsets, v)]
-            .iter()
-            .filter_map(|&e| self.update(dist, v, e))
-            .fold(dist[v as usize], f64::min)
+    /// The paper's update at every vertex: the minimum of its value and what every edge of its
+    /// cluster offers.
+    fn stencil_minima(&self, dist: &[f64]) -> Vec<f64> {
+        let mut best = dist.to_vec();
+        for e in 0..self.edge_ends.len() as u32 {
+            let ends = self.edge_ends[e as usize].map(|x| dist[x as usize]);
+            for k in range(&self.dependent_offsets, e) {
+                let v = self.dependents[k] as usize;
+                if let Some(c) = self.update(k, e, ends) {
+                    best[v] = best[v].min(c);
+                }
+            }
+        }
+        best
     }
 
     /// Largest decrease one more sweep of the paper's iteration would make at any vertex
@@ -642,17 +750,11 @@ impl<'a> DirectionSolver<'a> {
         for (v, _) in self.exact_start(sources) {
             start[v as usize] = true;
         }
-        (0..self.mesh.vertex_count() as u32)
-            .into_par_iter()
-            .map(|v| {
-                let best = self.stencil_minimum(dist, v);
-                if dist[v as usize].is_finite() && !start[v as usize] {
-                    dist[v as usize] - best
-                } else {
-                    0.0
-                }
-            })
-            .reduce(|| 0.0, f64::max)
+        let best = self.stencil_minima(dist);
+        (0..self.mesh.vertex_count())
+            .filter(|&v| dist[v].is_finite() && !start[v])
+            .map(|v| dist[v] - best[v])
+            .fold(0.0, f64::max)
     }
 
     /// Traces the path from `target` down the potential to the nearest source: at each point
@@ -680,69 +782,127 @@ mod tests {
     use super::*;
     use crate::shapes;
 
-    /// A plane grid folded into a sharp V along x = 0 (opening angle 23°): vertices across
-    /// the crease are close in space but far along the surface, so some directions are not
-    /// admissible.
+    /// A plane grid folded along x = 0 into a right angle (a CAD edge, as on fandisk): the
+    /// chords of the paper's directions cut across it.
     fn folded_grid() -> TriMesh {
         let grid = shapes::plane_grid(16, 16, 2.0, 2.0);
         let (positions, faces) = grid.into_parts();
         let folded = positions
             .into_iter()
-            .map(|p| Vec3::new(p.x - 1.0, p.y, 5.0 * (p.x - 1.0).abs()))
+            .map(|p| Vec3::new(p.x, p.y, p.x.abs()))
             .collect();
         TriMesh::new(folded, faces).unwrap()
     }
 
-    #[test]
-    fn leaving_out_the_spokes_keeps_the_papers_update() {
-        let mut rng = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut random = move || {
-            rng ^= rng << 13;
-            rng ^= rng >> 7;
-            rng ^= rng << 17;
-            (rng >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let mut folds = 0;
-        for mesh in [shapes::jittered_sphere(1.0, 3, 0.3, 5), folded_grid()] {
-            let conn = mesh.connectivity();
-            let dist: Vec<f64> = (0..mesh.vertex_count()).map(|_| 2.0 * random()).collect();
-            let mut builder = ClusterBuilder::new(conn);
-            let mut cluster = RingCluster::default();
-            let mut local = vec![u32::MAX; mesh.vertex_count()];
-            let lengths = edge_lengths(&mesh);
-            for rings in 1..=3 {
-                for v in 0..mesh.vertex_count() as u32 {
-                    builder.build(conn, v, rings, &mut cluster);
+    /// The sights of every vertex, with the ends of their edges.
+    fn all_sights(mesh: &TriMesh, rings: u8) -> Vec<(u32, [u32; 2], View)> {
+        let conn = mesh.connectivity();
+        let lengths = edge_lengths(mesh);
+        let unfolding = Unfolding::new(mesh, &lengths);
+        let mut builder = ClusterBuilder::new(conn);
+        let mut cluster = RingCluster::default();
+        let (mut sights, mut stack) = (Vec::new(), Vec::new());
+        let mut all = Vec::new();
+        for v in 0..mesh.vertex_count() as u32 {
+            builder.build(conn, v, rings, &mut cluster);
+            let faces = cluster.faces.len();
+            unfolding.cluster_sights(v, &builder, faces, &mut sights, &mut stack);
+            all.extend(
+                sights
+                    .iter()
+                    .map(|&(e, sight)| (v, conn.edge_vertices(e), sight)),
+            );
+        }
+        all
+    }
 
-                    let kept = admissible_edges(&mesh, &lengths, v, &cluster, &mut local);
-                    let spokes = cluster
-                        .edges
-                        .iter()
-                        .copied()
-                        .filter(|&e| conn.edge_vertices(e).contains(&v));
-                    let all: Vec<u32> = kept.iter().copied().chain(spokes).collect();
-                    let in_cluster = cluster.edges.len();
-                    folds += usize::from(all.len() < in_cluster);
-                    let minimum = |edges: &[u32]| {
-                        edges
-                            .iter()
-                            .filter_map(|&e| {
-                                let [a, b] = conn.edge_vertices(e);
-                                let p = |i: u32| mesh.position(i);
-                                let (da, db) = (dist[a as usize], dist[b as usize]);
-                                edge_minimum(p(v), p(a), p(b), da, db, None)
-                            })
-                            .fold(dist[v as usize], |m, (value, _)| m.min(value))
-                    };
-                    let (full, lean) = (minimum(&all), minimum(&kept));
-                    assert!(
-                        lean >= full && lean - full <= 1e-14 * full,
-                        "vertex {v}, rings {rings}: {lean} vs {full}"
-                    );
+    #[test]
+    fn directions_are_never_shorter_than_chords_and_equal_them_on_a_plane() {
+        for (mesh, flat) in [
+            (shapes::perturbed_plane_grid(12, 12, 1.0, 1.0, 0.3, 2), true),
+            (shapes::jittered_sphere(1.0, 2, 0.3, 5), false),
+            (folded_grid(), false),
+        ] {
+            let mut longer = 0;
+            for rings in 1..=3 {
+                for (v, [a, b], view) in all_sights(&mesh, rings) {
+                    let (pa, pb) = (mesh.position(a), mesh.position(b));
+                    let length = pa.distance(pb);
+                    let [lo, hi] = view.seen();
+                    for t in [lo, 0.5 * (lo + hi), hi] {
+                        let chord = mesh.position(v).distance(pa.lerp(pb, t));
+                        let reach = view.reach(t, length);
+                        assert!(reach >= chord * (1.0 - 1e-6), "{v}: {reach} < {chord}");
+                        if flat {
+                            assert!(
+                                (reach - chord).abs() <= 1e-6 * chord,
+                                "{v}: {reach} vs {chord}"
+                            );
+                        }
+                        longer += usize::from(reach > (1.0 + 1e-4) * chord);
+                    }
                 }
             }
+            assert_eq!(
+                longer > 0,
+                !flat,
+                "{longer} directions longer than their chords"
+            );
         }
-        assert!(folds > 0, "the fold leaves every direction admissible");
+    }
+
+    #[test]
+    fn a_convex_flat_cluster_sees_every_edge_whole() {
+        let mesh = shapes::plane_grid(8, 8, 1.0, 1.0);
+        let conn = mesh.connectivity();
+        let centre = 4 * 9 + 4;
+        let sights = all_sights(&mesh, 2);
+        let mut builder = ClusterBuilder::new(conn);
+        let mut cluster = RingCluster::default();
+        builder.build(conn, centre, 2, &mut cluster);
+        for &e in &cluster.edges {
+            let ends = conn.edge_vertices(e);
+            let [a, b, c] = [ends[0], ends[1], centre].map(|x| mesh.position(x));
+            if ends.contains(&centre) || (b - a).cross(c - a).norm() < 1e-12 {
+                continue; // a spoke, or an edge seen edge-on along the line through the centre
+            }
+            let mut parts: Vec<(f64, f64)> = sights
+                .iter()
+                .filter(|&&(v, ab, _)| v == centre && ab == ends)
+                .map(|(_, _, view)| view.seen().into())
+                .collect();
+            parts.sort_by(|x, y| x.0.total_cmp(&y.0));
+            let mut covered = 0.0;
+            for (lo, hi) in parts {
+                assert!(lo <= covered + 1e-6, "edge {e}: gap at {covered}");
+                covered = f64::max(covered, hi);
+            }
+            assert!(covered >= 1.0 - 1e-6, "edge {e} seen up to {covered}");
+        }
+    }
+
+    #[test]
+    fn across_a_sharp_fold_the_potential_keeps_to_the_surface() {
+        // With the paper's chords the potential fell below the exact distance here by 8.4%
+        // (k = 2) and 10.9% (k = 3), measured before the directions were unfolded.
+        let mesh = folded_grid();
+        let source = [SurfacePoint::Vertex(8 * 17 + 2)];
+        let exact = crate::geodesic::exact::ExactSolver::new(&mesh)
+            .unwrap()
+            .distances(&source);
+        for rings in 1..=3 {
+            let options = DirectionOptions {
+                rings,
+                exact_start: 0.0,
+                ..Default::default()
+            };
+            let field = DirectionSolver::new(&mesh, options).distances(&source);
+            let lowest = (0..mesh.vertex_count() as u32)
+                .filter(|&v| exact.get(v).unwrap() > 0.0)
+                .map(|v| field.get(v).unwrap() / exact.get(v).unwrap() - 1.0)
+                .fold(f64::INFINITY, f64::min);
+            assert!(lowest > -0.005, "rings {rings}: {lowest}");
+        }
     }
 
     #[test]

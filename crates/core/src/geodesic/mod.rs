@@ -12,6 +12,7 @@
 //! Vertices that no path reaches (other components) have no distance: [`DistanceField::get`]
 //! returns `None` for them, never a huge number.
 
+mod beam;
 pub mod directions;
 pub mod edge;
 pub mod exact;

@@ -13,7 +13,8 @@ use crate::surface_point::SurfacePoint;
 
 use super::surface::{opposite_halfedge, Surface};
 use super::window::MIN_WINDOW_REL;
-use super::window::{split_overlap, Beam, State, Window};
+use super::window::{split_overlap, State, Window};
+use crate::geodesic::beam::Beam;
 use crate::geodesic::queue::RadixQueue;
 use crate::geodesic::region::Region;
 

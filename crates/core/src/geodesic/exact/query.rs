@@ -15,7 +15,7 @@ use crate::surface_point::SurfacePoint;
 use super::propagate::Run;
 use super::surface::{opposite_halfedge, Surface};
 use super::window::MIN_WINDOW_REL;
-use super::window::{dist, sight_crossing};
+use crate::geodesic::beam::{dist, sight_crossing};
 
 /// Arrivals within this relative difference are equally short; the preferred kind wins
 /// (see [`Via::rank`]).

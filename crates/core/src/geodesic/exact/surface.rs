@@ -6,7 +6,8 @@ use std::f64::consts::PI;
 use crate::error::{Error, Result};
 use crate::mesh::{Connectivity, TriMesh};
 
-use super::window::{Beam, SideLight, Window, P2};
+use super::window::{Window, P2};
+use crate::geodesic::beam::{apex_in_frame, Beam, SideLight};
 
 /// A vertex counts as a possible bend (pseudo-source) when its angle sum exceeds the flat
 /// value (2π inside, π on a boundary) by more than this. The shadow of a saddle below it is
@@ -116,15 +117,14 @@ impl<'a> Surface<'a> {
     /// apex to the origin of `h`, then the side from the target of `h` to the apex.
     pub fn beam_sides(&self, h: u32, beam: &Beam, c: P2, xc: f64) -> [Option<(u32, SideLight)>; 2] {
         let len = self.edge_len[self.edge(h) as usize];
-        let (before, after) = (self.conn.prev(h), self.conn.next(h));
-        let side = |g: u32, ends: [P2; 2], proj: [f64; 2]| {
-            let side_len = self.edge_len[self.edge(g) as usize];
-            beam.onto_side(ends, proj, side_len).map(|light| (g, light))
-        };
-        [
-            side(before, [c, [0.0, 0.0]], [xc, 0.0]),
-            side(after, [[len, 0.0], c], [len, xc]),
-        ]
+        let sides = [self.conn.prev(h), self.conn.next(h)];
+        let lights = beam.sides(
+            len,
+            c,
+            xc,
+            sides.map(|g| self.edge_len[self.edge(g) as usize]),
+        );
+        [0, 1].map(|i| lights[i].map(|light| (sides[i], light)))
     }
 
     /// Geodesics can bend at `v` when its faces do not form one fan, or its angle sum
@@ -187,17 +187,4 @@ fn check_topology(mesh: &TriMesh, conn: &Connectivity) -> Result<()> {
         )));
     }
     Ok(())
-}
-
-/// The third corner of the face of `h` in the frame of `h`.
-fn apex_in_frame(mesh: &TriMesh, conn: &Connectivity, h: u32) -> P2 {
-    let a = mesh.position(conn.origin(h));
-    let b = mesh.position(conn.target(h));
-    let c = mesh.position(conn.origin(conn.prev(h)));
-    let (ab, ac) = (b - a, c - a);
-    let len = ab.norm();
-    if len == 0.0 {
-        return [0.0, 0.0];
-    }
-    [ac.dot(ab) / len, ab.cross(ac).norm() / len]
 }

@@ -1,12 +1,7 @@
 //! Windows: intervals of an edge reached by straight lines from one unfolded
 //! (pseudo-)source, and how two windows on the same edge split it between them.
 
-/// Windows (and pieces of windows) shorter than this fraction of their edge are dropped:
-/// they carry no distance information beyond rounding, and would only multiply.
-pub(super) const MIN_WINDOW_REL: f64 = 1e-10;
-
-/// A 2-D point or vector in the frame of an edge or half-edge.
-pub(super) type P2 = [f64; 2];
+pub(super) use crate::geodesic::beam::{MIN_WINDOW_REL, P2};
 
 /// Two distances closer than this (relative) count as equal: the window already on an edge
 /// keeps such a tie, so windows that differ only by rounding do not fragment an edge. Kept
@@ -152,113 +147,6 @@ fn quadratic_roots(a: f64, b: f64, c: f64) -> [f64; 2] {
         return [0.0, f64::NAN];
     }
     [t / a, c / t]
-}
-
-/// The light a window sends into a face, in the frame of its entry half-edge: from `src`
-/// (below the edge line) at distance `sigma` through the interval `[lo, hi]` of the edge.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct Beam {
-    pub src: P2,
-    pub lo: f64,
-    pub hi: f64,
-    pub sigma: f64,
-}
-
-/// The part of a beam that falls on one side of the face, in that side's frame (x along the
-/// side from its start, y towards the face, where the source lies).
-#[derive(Clone, Copy, Debug)]
-pub(super) struct SideLight {
-    pub src: P2,
-    pub lo: f64,
-    pub hi: f64,
-}
-
-impl Beam {
-    /// Where the line from the source through the face's apex `c` meets the entry edge.
-    pub fn through(&self, c: P2) -> f64 {
-        sight_crossing(self.src, c)
-    }
-
-    /// When the beam just misses the apex `c` (its line `xc` through the source passes
-    /// within `reach` outside the interval), the length of the path through the nearest
-    /// point of the interval: such a vertex would otherwise fall between two beams whose
-    /// sources differ by rounding.
-    pub fn grazing_apex(&self, c: P2, xc: f64, reach: f64) -> Option<f64> {
-        let (lo, hi) = (self.lo, self.hi);
-        if (xc < lo && xc >= lo - reach) || (xc > hi && xc <= hi + reach) {
-            let x = xc.clamp(lo, hi);
-            Some(self.sigma + dist(self.src, [x, 0.0]) + dist([x, 0.0], c))
-        } else {
-            None
-        }
-    }
-
-    /// The light on the side of the face from `ends[0]` to `ends[1]` (of length `len`, in
-    /// the entry frame); `proj` are the points of the entry edge through which the source
-    /// sees the two ends. `None` when the beam misses the side or leaves only a sliver.
-    pub fn onto_side(&self, ends: [P2; 2], proj: [f64; 2], len: f64) -> Option<SideLight> {
-        let (x_hi, x_lo) = (self.hi.min(proj[0]), self.lo.max(proj[1]));
-        if x_hi <= x_lo {
-            return None;
-        }
-        let frame = SideFrame::new(ends, len);
-        let src = frame.local(self.src);
-        let lo = if self.hi >= proj[0] {
-            0.0
-        } else {
-            frame.hit(src, self.hi).max(0.0)
-        };
-        let hi = if self.lo <= proj[1] {
-            len
-        } else {
-            frame.hit(src, self.lo).min(len)
-        };
-        (hi - lo >= MIN_WINDOW_REL * len).then_some(SideLight { src, lo, hi })
-    }
-}
-
-/// Where the line from `src` (below the edge line) to `q` (on or above it) crosses `y = 0`.
-pub(super) fn sight_crossing(src: P2, q: P2) -> f64 {
-    src[0] + (q[0] - src[0]) * (-src[1]) / (q[1] - src[1])
-}
-
-pub(super) fn dist(a: P2, b: P2) -> f64 {
-    (a[0] - b[0]).hypot(a[1] - b[1])
-}
-
-/// The frame of a side of a face, given by its ends in another frame of the same face.
-struct SideFrame {
-    origin: P2,
-    u: P2,
-}
-
-impl SideFrame {
-    fn new([start, end]: [P2; 2], len: f64) -> SideFrame {
-        SideFrame {
-            origin: start,
-            u: [(end[0] - start[0]) / len, (end[1] - start[1]) / len],
-        }
-    }
-
-    /// `p` in this side's frame: x along the side, y towards the face.
-    fn local(&self, p: P2) -> P2 {
-        let (dx, dy) = (p[0] - self.origin[0], p[1] - self.origin[1]);
-        [
-            dx * self.u[0] + dy * self.u[1],
-            dy * self.u[0] - dx * self.u[1],
-        ]
-    }
-
-    /// Where the ray from `src` (local) through the point `(x, 0)` of the entry edge meets
-    /// this side, as a distance from its start.
-    fn hit(&self, src: P2, x: f64) -> f64 {
-        let p = self.local([x, 0.0]);
-        let drop = src[1] - p[1];
-        if drop <= 0.0 {
-            return p[0];
-        }
-        src[0] + (p[0] - src[0]) * src[1] / drop
-    }
 }
 
 #[cfg(test)]
