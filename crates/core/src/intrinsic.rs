@@ -19,6 +19,16 @@
 //! Only edges with two consistently oriented faces are flipped; boundary edges, edges of
 //! inconsistently oriented faces and edges shared by more than two faces stay. Faces that
 //! repeat a vertex are left out.
+//!
+//! A boundary edge whose opposite angle is obtuse keeps a negative cotangent weight, and on
+//! scans with ragged rims those break the heat method's far field (the raw range map's rim:
+//! 420 such edges, and a region 40% short behind them). [`IntrinsicTriangulation::tufted_delaunay`]
+//! flips them too, on the *tufted cover* of Sharp and Crane (2020): every face twice, a front
+//! and a back, the backs glued to each other like the fronts and each boundary edge glued to
+//! the back of its own face, so that the cover is closed along the boundary. A flipped
+//! boundary edge becomes an edge from the opposite corner round the boundary to itself, and
+//! the faces beside it repeat that corner; their cotangent formulas still hold, and a loop
+//! carries no flux.
 
 use crate::math::Vec3;
 use crate::mesh::{TriMesh, INVALID};
@@ -32,6 +42,14 @@ const MOLLIFY_FRACTION: f64 = 1e-6;
 /// this (zero is the Delaunay condition; the margin keeps rounding from flipping back and
 /// forth between two equally good diagonals).
 const FLIP_BELOW: f64 = -1e-12;
+
+/// The twin of a side on the mesh's boundary (where the tufted cover glues the back).
+const BOUNDARY: u32 = INVALID - 1;
+
+/// Whether a twin entry names a side (not [`INVALID`] or [`BOUNDARY`]).
+fn has_twin(twin: u32) -> bool {
+    twin < BOUNDARY
+}
 
 /// A triangulation of a mesh's vertices with the mesh's metric (edge lengths), made
 /// Delaunay by intrinsic edge flips.
@@ -58,10 +76,16 @@ pub struct IntrinsicTriangulation {
     faces: Vec<[u32; 3]>,
     /// `lengths[3 f + i]`: the side of face `f` from its corner `i` to corner `i + 1`.
     lengths: Vec<f64>,
-    /// The opposite side in the neighbouring face, or [`INVALID`] where there is none to
+    /// The opposite side in the neighbouring face; [`BOUNDARY`] on the mesh's boundary,
+    /// [`INVALID`] where there is no face to flip with for another reason (see
+    /// [`has_twin`]).
     /// flip with.
     twin: Vec<u32>,
     flips: usize,
+    /// Per face: changed by a flip.
+    flipped: Vec<bool>,
+    /// The tufted cover's front faces (the first half of `faces`), or 0 for a plain one.
+    fronts: usize,
 }
 
 impl IntrinsicTriangulation {
@@ -72,6 +96,81 @@ impl IntrinsicTriangulation {
         triangulation.mollify(MOLLIFY_FRACTION * mesh.mean_edge_length());
         triangulation.flip_to_delaunay();
         triangulation
+    }
+
+    /// The intrinsic Delaunay triangulation of the tufted cover of `mesh` (see the [module
+    /// docs](self)): every face of the surface appears twice, so operators assembled on it
+    /// are twice the surface's (which cancels in ratios such as the heat method's), and its
+    /// boundary edges are Delaunay too, so its cotangent weights are all non-negative where
+    /// the mesh is manifold.
+    ///
+    /// ```
+    /// use trimetric::{intrinsic::IntrinsicTriangulation, TriMesh, Vec3};
+    /// let p = |x, y| Vec3::new(x, y, 0.0);
+    /// // One flat triangle with an obtuse corner opposite its long side (a boundary edge).
+    /// let sliver = TriMesh::new(vec![p(0.0, 0.0), p(2.0, 0.0), p(1.0, 0.1)], vec![[0, 1, 2]])?;
+    /// assert_eq!(IntrinsicTriangulation::delaunay(&sliver).flip_count(), 0);
+    /// let cover = IntrinsicTriangulation::tufted_delaunay(&sliver);
+    /// assert_eq!(cover.faces().len(), 2);
+    /// assert_eq!(cover.flip_count(), 1);
+    /// assert!(cover.is_delaunay());
+    /// # Ok::<(), trimetric::Error>(())
+    /// ```
+    pub fn tufted_delaunay(mesh: &TriMesh) -> Self {
+        // The interior first, on one sheet: the back is then the mirror of the front, and the
+        // second round of flips only reaches the faces the boundary's flips change.
+        let mut triangulation = Self::delaunay(mesh);
+        triangulation.add_back_faces();
+        triangulation.flip_to_delaunay();
+        triangulation
+    }
+
+    /// The faces that cover the surface once, with their weights: every face of a plain
+    /// triangulation with weight 1; on a tufted cover, a front whose back is still its mirror
+    /// image (neither was flipped) with weight 1 and without its back, and the faces of the
+    /// parts where flips separated the two sheets with weight ½ each. Operators summed over
+    /// these faces with these weights are the surface's (not twice them), at little more than
+    /// the cost of the mesh's own faces.
+    pub fn surface_faces(&self) -> Vec<(usize, f64)> {
+        if self.fronts == 0 {
+            return (0..self.faces.len()).map(|f| (f, 1.0)).collect();
+        }
+        let separated = |f: usize| self.flipped[f] || self.flipped[f + self.fronts];
+        let fronts = (0..self.fronts).map(|f| (f, if separated(f) { 0.5 } else { 1.0 }));
+        let backs = (0..self.fronts)
+            .filter(|&f| separated(f))
+            .map(|f| (f + self.fronts, 0.5));
+        fronts.chain(backs).collect()
+    }
+
+    /// Adds the back of every face: glued to each other like the fronts, and across each
+    /// boundary edge to the front of the same face.
+    fn add_back_faces(&mut self) {
+        let fronts = self.faces.len() as u32;
+        self.fronts = fronts as usize;
+        // Back side j of a face runs along front side BACK_OF[j], the other way.
+        const BACK_OF: [u32; 3] = [2, 1, 0];
+        for f in 0..fronts as usize {
+            let [a, b, c] = self.faces[f];
+            self.faces.push([a, c, b]);
+        }
+        for f in 0..fronts {
+            for j in 0..3 {
+                let front = 3 * f + BACK_OF[j as usize];
+                self.lengths.push(self.lengths[front as usize]);
+                let twin = self.twin[front as usize];
+                let back = 3 * (fronts + f) + j;
+                let glued = if has_twin(twin) {
+                    3 * (fronts + twin / 3) + BACK_OF[(twin % 3) as usize]
+                } else if twin == BOUNDARY {
+                    self.twin[front as usize] = back;
+                    front
+                } else {
+                    INVALID
+                };
+                self.twin.push(glued);
+            }
+        }
     }
 
     /// The mesh's own triangles (those that do not repeat a vertex) and edge lengths.
@@ -101,8 +200,16 @@ impl IntrinsicTriangulation {
             .flat_map(|&f| {
                 let new_index = &new_index;
                 (0..3).map(move |i| {
-                    conn.twin(3 * f + i)
-                        .map_or(INVALID, |t| 3 * new_index[(t / 3) as usize] + t % 3)
+                    conn.twin(3 * f + i).map_or_else(
+                        || {
+                            if conn.is_boundary_halfedge(3 * f + i) {
+                                BOUNDARY
+                            } else {
+                                INVALID
+                            }
+                        },
+                        |t| 3 * new_index[(t / 3) as usize] + t % 3,
+                    )
                 })
             })
             .collect();
@@ -111,6 +218,8 @@ impl IntrinsicTriangulation {
             lengths,
             twin,
             flips: 0,
+            flipped: Vec::new(),
+            fronts: 0,
         }
     }
 
@@ -163,8 +272,9 @@ impl IntrinsicTriangulation {
 
     /// Flips non-Delaunay edges until none is left.
     fn flip_to_delaunay(&mut self) {
+        self.flipped = vec![false; self.faces.len()];
         let mut stack: Vec<u32> = (0..self.twin.len() as u32)
-            .filter(|&h| self.twin[h as usize] != INVALID && h < self.twin[h as usize])
+            .filter(|&h| has_twin(self.twin[h as usize]) && h < self.twin[h as usize])
             .collect();
         // Each flip removes a non-Delaunay edge for good in exact arithmetic; the cap only
         // guards against rounding cycling between two nearly equal diagonals.
@@ -187,7 +297,7 @@ impl IntrinsicTriangulation {
     /// Whether the edge of side `h` has a neighbour across and fails the Delaunay condition.
     fn wants_flip(&self, h: u32) -> bool {
         let t = self.twin[h as usize];
-        t != INVALID && self.opposite_cotangent(h) + self.opposite_cotangent(t) < FLIP_BELOW
+        has_twin(t) && self.opposite_cotangent(h) + self.opposite_cotangent(t) < FLIP_BELOW
     }
 
     /// Cotangent of the angle of side `h`'s face opposite that side.
@@ -236,13 +346,13 @@ impl IntrinsicTriangulation {
         self.faces[g] = [d, b, c];
         for (&(_, new, length), &old_twin) in moved.iter().zip(&old_twins) {
             self.lengths[new as usize] = length;
-            let twin = if old_twin == INVALID || old_twin == h || old_twin == t {
+            let twin = if !has_twin(old_twin) || old_twin == h || old_twin == t {
                 old_twin
             } else {
                 renamed(old_twin)
             };
             self.twin[new as usize] = twin;
-            if twin != INVALID {
+            if has_twin(twin) {
                 self.twin[twin as usize] = new;
             }
         }
@@ -251,6 +361,8 @@ impl IntrinsicTriangulation {
         self.twin[(fs + 1) as usize] = gs + 2;
         self.twin[(gs + 2) as usize] = fs + 1;
         self.flips += 1;
+        self.flipped[f] = true;
+        self.flipped[g] = true;
         true
     }
 }
@@ -283,6 +395,7 @@ fn triangle_area(a: f64, b: f64, c: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::Vec3;
     use crate::shapes;
 
     /// Total area of the triangulation (flips keep it: both diagonals split the same flat
@@ -294,6 +407,68 @@ mod tests {
                 triangle_area(a, b, c)
             })
             .sum()
+    }
+
+    /// The smallest edge weight `Σ cot/2` over the faces `faces` with weights.
+    fn least_weight(t: &IntrinsicTriangulation, faces: &[(usize, f64)]) -> f64 {
+        let mut weights = std::collections::HashMap::new();
+        for &(f, w) in faces {
+            let [a, b, c] = t.layout(f);
+            let cot = crate::laplacian::triangle_cotangents(&[a, b, c]);
+            let corners = t.faces()[f];
+            for k in 0..3 {
+                let (u, v) = (corners[(k + 1) % 3], corners[(k + 2) % 3]);
+                if u != v {
+                    *weights.entry((u.min(v), u.max(v))).or_insert(0.0) += 0.5 * w * cot[k];
+                }
+            }
+        }
+        weights.into_values().fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn the_tufted_cover_makes_boundary_weights_non_negative_and_covers_the_surface_once() {
+        // A jittered grid whose row next to the top rim is pushed almost onto it: the
+        // triangles on the rim get corners near 180° opposite their boundary edges.
+        let (positions, faces) =
+            shapes::perturbed_plane_grid(30, 30, 1.0, 1.0, 0.2, 7).into_parts();
+        let spacing = 1.0 / 30.0;
+        let positions = positions
+            .into_iter()
+            .map(|p| {
+                let below_rim = (0.5 - p.y - spacing).abs() < 0.3 * spacing;
+                if below_rim {
+                    Vec3::new(p.x, 0.5 - 0.1 * spacing, p.z)
+                } else {
+                    p
+                }
+            })
+            .collect();
+        let mesh = TriMesh::new(positions, faces).unwrap();
+        let plain = IntrinsicTriangulation::delaunay(&mesh);
+        let tufted = IntrinsicTriangulation::tufted_delaunay(&mesh);
+        assert!(tufted.is_delaunay());
+        assert!(
+            least_weight(&plain, &plain.surface_faces()) < -0.1,
+            "no obtuse rim corner"
+        );
+        let once = tufted.surface_faces();
+        assert!(least_weight(&tufted, &once) > -1e-12);
+        let covered: f64 = once
+            .iter()
+            .map(|&(f, w)| {
+                let [a, b, c] = tufted.side_lengths(f);
+                w * triangle_area(a, b, c)
+            })
+            .sum();
+        assert!((covered - mesh.area()).abs() < 1e-9 * mesh.area());
+        // Only the faces the rim's flips reach are split between the two sheets.
+        let split = once.iter().filter(|&&(_, w)| w < 1.0).count();
+        assert!(
+            split > 0 && split < mesh.face_count() / 4,
+            "{split} faces split"
+        );
+        assert_eq!(once.len(), mesh.face_count() + split / 2);
     }
 
     #[test]
@@ -315,7 +490,7 @@ mod tests {
         assert!((area(&t) - mesh.area()).abs() < 1e-9 * mesh.area());
         for h in 0..t.twin.len() as u32 {
             let o = t.twin[h as usize];
-            if o == INVALID {
+            if !has_twin(o) {
                 continue;
             }
             assert_eq!(t.twin[o as usize], h);

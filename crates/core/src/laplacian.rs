@@ -241,9 +241,23 @@ impl GradientOperator {
         faces: Vec<[u32; 3]>,
         shape: impl Fn(usize) -> Option<[Vec3; 3]> + Sync,
     ) -> Self {
+        Self::from_weighted_triangles(vertex_count, faces, shape, |_| 1.0)
+    }
+
+    /// [`Self::from_triangles`] with face `f`'s area counted `weight(f)` times in the
+    /// divergence (as [`crate::intrinsic::IntrinsicTriangulation::surface_faces`] asks).
+    pub fn from_weighted_triangles(
+        vertex_count: usize,
+        faces: Vec<[u32; 3]>,
+        shape: impl Fn(usize) -> Option<[Vec3; 3]> + Sync,
+        weight: impl Fn(usize) -> f64 + Sync,
+    ) -> Self {
         let (hat_gradients, areas) = (0..faces.len())
             .into_par_iter()
-            .map(|f| shape(f).map_or(([Vec3::ZERO; 3], 0.0), |p| hat_gradients(&p)))
+            .map(|f| {
+                let (hat, area) = shape(f).map_or(([Vec3::ZERO; 3], 0.0), |p| hat_gradients(&p));
+                (hat, weight(f) * area)
+            })
             .unzip();
         let mut vertex_offsets = vec![0u32; vertex_count + 1];
         for &v in faces.iter().flatten() {

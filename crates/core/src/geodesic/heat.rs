@@ -57,7 +57,14 @@
 //!   facefuns_m46 0.78 → 0.0071, the raw range map 0.075 → 0.022, nefertiti 0.020 → 0.008,
 //!   laurana 0.020 → 0.009; spheres, stfaces, the bunny and fandisk unchanged (±0.001), in
 //!   the same time. (These are without the straight-line floor below, which lifts the
-//!   collapsed f26 field to 0.13.)
+//!   collapsed f26 field to 0.13.) The triangulation is that of the *tufted cover*
+//!   ([`IntrinsicTriangulation::tufted_delaunay`]), so that boundary edges are Delaunay too:
+//!   an obtuse corner opposite a boundary edge gave a negative weight there, and the raw
+//!   range map's 420 such rim edges left a region behind a slit 40% short (vertex 2612 from
+//!   vertex 0: 93 instead of the exact 162; now 162.4): the range map's mean error 0.022 →
+//!   0.0061, its 99th percentile 0.18 → 0.040; closed meshes unchanged, other scans ±0.001.
+//!   Only the faces the rim's flips reach are split between the cover's two sheets (m46:
+//!   248 of 59 697), the rest are built once.
 //! - **Straight-line floor**: every distance is raised to at least the straight-line distance
 //!   to the nearest source point, a lower bound of any path; next to the sources the heat
 //!   method falls below it (30 of the 162 vertices of a 2-subdivision icosphere, up to 19%
@@ -496,21 +503,28 @@ pub fn heat_distances(
 }
 
 /// The triangles the operators are built on, with each face's corner positions (laid out in
-/// the plane for intrinsic faces; `None` for a face without geometry).
+/// the plane for intrinsic faces; `None` for a face without geometry) and weight.
 struct Triangles {
     faces: Vec<[u32; 3]>,
     shapes: Vec<Option<[Vec3; 3]>>,
+    weights: Vec<f64>,
 }
 
 impl Triangles {
-    /// The mesh's intrinsic Delaunay triangulation, or its own faces.
+    /// The intrinsic Delaunay triangulation of the mesh's tufted cover (its boundary edges
+    /// made Delaunay too), or the mesh's own faces.
     fn new(mesh: &TriMesh, intrinsic_delaunay: bool) -> Self {
         if intrinsic_delaunay {
-            let t = IntrinsicTriangulation::delaunay(mesh);
-            let shapes = (0..t.faces().len()).map(|f| Some(t.layout(f))).collect();
+            let t = IntrinsicTriangulation::tufted_delaunay(mesh);
+            let (faces, (shapes, weights)) = t
+                .surface_faces()
+                .into_iter()
+                .map(|(f, w)| (t.faces()[f], (Some(t.layout(f)), w)))
+                .unzip();
             return Triangles {
-                faces: t.faces().to_vec(),
+                faces,
                 shapes,
+                weights,
             };
         }
         let shapes = (0..mesh.face_count())
@@ -519,13 +533,17 @@ impl Triangles {
         Triangles {
             faces: mesh.faces().to_vec(),
             shapes,
+            weights: vec![1.0; mesh.face_count()],
         }
     }
 
     /// The cotangent stiffness matrix's triplets.
     fn stiffness(&self) -> Vec<Triplet<usize, usize, f64>> {
-        let cotangents: Vec<[f64; 3]> = (self.shapes.iter())
-            .map(|p| p.as_ref().map_or([0.0; 3], triangle_cotangents))
+        let cotangents: Vec<[f64; 3]> = (self.shapes.iter().zip(&self.weights))
+            .map(|(p, &w)| {
+                p.as_ref()
+                    .map_or([0.0; 3], |p| triangle_cotangents(p).map(|c| w * c))
+            })
             .collect();
         let faces = self.faces.iter().zip(&cotangents);
         stiffness_triplets(
@@ -536,16 +554,21 @@ impl Triangles {
         )
     }
 
-    /// True face areas (slivers keep their small mass).
+    /// True face areas (slivers keep their small mass), weighted.
     fn areas(&self) -> Vec<f64> {
-        (self.shapes.iter())
-            .map(|p| p.map_or(0.0, |p| 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm()))
+        (self.shapes.iter().zip(&self.weights))
+            .map(|(p, &w)| p.map_or(0.0, |p| 0.5 * w * (p[1] - p[0]).cross(p[2] - p[0]).norm()))
             .collect()
     }
 
     fn gradient_operator(self, vertex_count: usize) -> GradientOperator {
-        let shapes = self.shapes;
-        GradientOperator::from_triangles(vertex_count, self.faces, |f| shapes[f])
+        let (shapes, weights) = (self.shapes, self.weights);
+        GradientOperator::from_weighted_triangles(
+            vertex_count,
+            self.faces,
+            |f| shapes[f],
+            |f| weights[f],
+        )
     }
 }
 
@@ -1089,11 +1112,13 @@ mod tests {
         let dir =
             std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/faces");
         // (file, source, mean error bound with intrinsic triangles, bound the mesh's own
-        // exceed, bound on the farthest distance's error). The range map keeps a region near
-        // its top left about 40% short (potpourri3d's robust heat: mean 0.014 there).
+        // exceed, bound on the farthest distance's error). On the range map the plain
+        // intrinsic Delaunay triangulation (rim edges not flipped) gave a mean of 0.022 and a
+        // region near the top left 40% short; the tufted cover gives 0.0061 (potpourri3d's
+        // robust heat: 0.014). Its farthest vertices, behind a long slit, stay 15% short.
         for (name, source, intrinsic_below, mesh_above, far_within) in [
             ("facefuns_f26.ply", 1000, 0.012, 0.1, 0.01),
-            ("pymeshlab_face000_rangemap.ply", 0, 0.03, 0.06, 0.2),
+            ("pymeshlab_face000_rangemap.ply", 0, 0.01, 0.06, 0.2),
         ] {
             let path = dir.join(name);
             if !path.exists() {
