@@ -95,7 +95,7 @@ pub struct DirectionSolver<'a> {
     dependent_offsets: Vec<u32>,
     dependents: Vec<u32>,
     /// What each entry of `dependents` sees of its edge.
-    sights: Vec<View>,
+    views: Vec<View>,
     /// The distance from each entry of `dependents` to the part of the edge it sees, rounded
     /// down: with the smaller end value it bounds the entry's candidate from below.
     gaps: Vec<f32>,
@@ -152,9 +152,9 @@ impl View {
     }
 }
 
-/// A cluster of more than this many sights per face is cut short (a guard: light crosses
+/// A cluster of more than this many views per face is cut short (a guard: light crosses
 /// each face a few times at most, unless it winds round a needle-sharp vertex).
-const MAX_SIGHTS_PER_FACE: usize = 32;
+const MAX_VIEWS_PER_FACE: usize = 32;
 
 /// What the unfolding of faces needs of the mesh.
 struct Unfolding<'m> {
@@ -178,14 +178,14 @@ impl<'m> Unfolding<'m> {
         }
     }
 
-    /// The sights of `v` over its cluster (the one `builder` built last, of `faces` faces),
+    /// The views of `v` over its cluster (the one `builder` built last, of `faces` faces),
     /// without the spokes `(v, w)`: along a spoke the potential is linear in `t`, so it offers
     /// only `d(v)` or `d(w) + |v − w|`, and the rim edge `(w, w')` of a face `(v, w, w')`
     /// offers the latter too. The light from `v` through the rim edge of each face at `v` is
     /// carried across the cluster's faces (not back into the faces at `v`, and not across
     /// boundary, non-manifold or inconsistently oriented edges); every edge it falls on is
     /// seen.
-    fn cluster_sights(
+    fn cluster_views(
         &self,
         v: u32,
         builder: &ClusterBuilder,
@@ -218,8 +218,8 @@ impl<'m> Unfolding<'m> {
             if len == 0.0 {
                 continue;
             }
-            out.push((e, sight_on_edge(conn, g, e, len, &light)));
-            if out.len() > MAX_SIGHTS_PER_FACE * faces {
+            out.push((e, view_on_edge(conn, g, e, len, &light)));
+            if out.len() > MAX_VIEWS_PER_FACE * faces {
                 break;
             }
             let Some(t) = conn.twin(g) else {
@@ -254,9 +254,9 @@ impl<'m> Unfolding<'m> {
     }
 }
 
-/// The light on half-edge `g` (of edge `e`, length `len`; source in `g`'s frame) as a sight
+/// The light on half-edge `g` (of edge `e`, length `len`; source in `g`'s frame) as a view
 /// of `e` in the frame of the edge's first vertex.
-fn sight_on_edge(conn: &Connectivity, g: u32, e: u32, len: f64, light: &SideLight) -> View {
+fn view_on_edge(conn: &Connectivity, g: u32, e: u32, len: f64, light: &SideLight) -> View {
     let forward = conn.origin(g) == conn.edge_vertices(e)[0];
     let (foot, lo, hi) = if forward {
         (light.src[0], light.lo, light.hi)
@@ -272,9 +272,9 @@ fn sight_on_edge(conn: &Connectivity, g: u32, e: u32, len: f64, light: &SideLigh
     }
 }
 
-/// The sights of every vertex grouped by edge: the offsets of each edge's entries, and for
+/// The views of every vertex grouped by edge: the offsets of each edge's entries, and for
 /// each entry its vertex, its view and its gap. One pass into the final arrays: on a machine
-/// where first touching memory is slow, every intermediate copy of millions of sights shows.
+/// where first touching memory is slow, every intermediate copy of millions of views shows.
 fn group_by_edge(
     per_vertex: &[Vec<(u32, View)>],
     lengths: &[EdgeLength],
@@ -507,17 +507,17 @@ impl<'a> DirectionSolver<'a> {
                     let cluster = RingCluster::default();
                     (ClusterBuilder::new(conn), cluster, Vec::new(), Vec::new())
                 },
-                |(builder, cluster, sights, stack), v| {
+                |(builder, cluster, views, stack), v| {
                     if !active(v) {
                         return Vec::new();
                     }
                     builder.build(conn, v, rings, cluster);
-                    unfolding.cluster_sights(v, builder, cluster.faces.len(), sights, stack);
-                    sights.clone()
+                    unfolding.cluster_views(v, builder, cluster.faces.len(), views, stack);
+                    views.clone()
                 },
             )
             .collect();
-        let (dependent_offsets, dependents, sights, gaps) =
+        let (dependent_offsets, dependents, views, gaps) =
             group_by_edge(&per_vertex, &edge_lengths);
         drop(per_vertex);
         let longest_edge = edge_lengths.iter().map(|l| l.value).fold(0.0, f64::max);
@@ -537,7 +537,7 @@ impl<'a> DirectionSolver<'a> {
             mean_edge: mesh.mean_edge_length(),
             dependent_offsets,
             dependents,
-            sights,
+            views,
             gaps,
             incident_offsets,
             incident,
@@ -549,11 +549,11 @@ impl<'a> DirectionSolver<'a> {
         self.options
     }
 
-    /// Best value for the vertex of entry `k` of `dependents` from its sight of edge `e`,
+    /// Best value for the vertex of entry `k` of `dependents` from its view of edge `e`,
     /// whose ends have the potentials `ends`.
     fn update(&self, k: usize, e: u32, ends: [f64; 2]) -> Option<f64> {
         minimum_in_view(
-            self.sights[k],
+            self.views[k],
             self.edge_lengths[e as usize],
             ends,
             self.options.directions_per_edge,
@@ -672,7 +672,7 @@ impl<'a> DirectionSolver<'a> {
     /// dependent at the last pop of its later end, with both values final, or is proven unable
     /// to lower it, and no further sweep over the mesh is needed to reach the fixed point.
     /// Measured on the 40k icosphere (k = 2), this, the gaps, leaving out the spokes
-    /// ([`Unfolding::cluster_sights`]) and the local exact start took the solve from 197 to
+    /// ([`Unfolding::cluster_views`]) and the local exact start took the solve from 197 to
     /// about 45 ms against minimising every edge at both pops and checking the fixed point
     /// afterwards, with the same values to the last bit.
     fn propagate(&self, dist: &mut [f64], queue: &mut RadixQueue<(u32, f64)>, active: &[bool]) {
@@ -794,23 +794,23 @@ mod tests {
         TriMesh::new(folded, faces).unwrap()
     }
 
-    /// The sights of every vertex, with the ends of their edges.
-    fn all_sights(mesh: &TriMesh, rings: u8) -> Vec<(u32, [u32; 2], View)> {
+    /// The views of every vertex, with the ends of their edges.
+    fn all_views(mesh: &TriMesh, rings: u8) -> Vec<(u32, [u32; 2], View)> {
         let conn = mesh.connectivity();
         let lengths = edge_lengths(mesh);
         let unfolding = Unfolding::new(mesh, &lengths);
         let mut builder = ClusterBuilder::new(conn);
         let mut cluster = RingCluster::default();
-        let (mut sights, mut stack) = (Vec::new(), Vec::new());
+        let (mut views, mut stack) = (Vec::new(), Vec::new());
         let mut all = Vec::new();
         for v in 0..mesh.vertex_count() as u32 {
             builder.build(conn, v, rings, &mut cluster);
             let faces = cluster.faces.len();
-            unfolding.cluster_sights(v, &builder, faces, &mut sights, &mut stack);
+            unfolding.cluster_views(v, &builder, faces, &mut views, &mut stack);
             all.extend(
-                sights
+                views
                     .iter()
-                    .map(|&(e, sight)| (v, conn.edge_vertices(e), sight)),
+                    .map(|&(e, view)| (v, conn.edge_vertices(e), view)),
             );
         }
         all
@@ -825,7 +825,7 @@ mod tests {
         ] {
             let mut longer = 0;
             for rings in 1..=3 {
-                for (v, [a, b], view) in all_sights(&mesh, rings) {
+                for (v, [a, b], view) in all_views(&mesh, rings) {
                     let (pa, pb) = (mesh.position(a), mesh.position(b));
                     let length = pa.distance(pb);
                     let [lo, hi] = view.seen();
@@ -856,7 +856,7 @@ mod tests {
         let mesh = shapes::plane_grid(8, 8, 1.0, 1.0);
         let conn = mesh.connectivity();
         let centre = 4 * 9 + 4;
-        let sights = all_sights(&mesh, 2);
+        let views = all_views(&mesh, 2);
         let mut builder = ClusterBuilder::new(conn);
         let mut cluster = RingCluster::default();
         builder.build(conn, centre, 2, &mut cluster);
@@ -866,7 +866,7 @@ mod tests {
             if ends.contains(&centre) || (b - a).cross(c - a).norm() < 1e-12 {
                 continue; // a spoke, or an edge seen edge-on along the line through the centre
             }
-            let mut parts: Vec<(f64, f64)> = sights
+            let mut parts: Vec<(f64, f64)> = views
                 .iter()
                 .filter(|&&(v, ab, _)| v == centre && ab == ends)
                 .map(|(_, _, view)| view.seen().into())
