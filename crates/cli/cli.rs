@@ -433,7 +433,8 @@ pub enum GeodesicMethod {
 /// The triangles of the heat method's operators.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum HeatLaplacian {
-    /// The mesh's intrinsic Delaunay triangulation (robust on scans with slivers).
+    /// The intrinsic Delaunay triangulation of the mesh's tufted cover, rim edges included
+    /// (robust on scans with slivers and ragged rims).
     IntrinsicDelaunay,
     /// The mesh's own triangles (the plain cotangent Laplacian).
     Mesh,

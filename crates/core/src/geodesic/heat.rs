@@ -112,8 +112,9 @@ pub struct HeatOptions {
     pub time_factor: f64,
     /// Boundary condition of the heat flow; ignored on closed meshes.
     pub boundary: Boundary,
-    /// Build the operators on the mesh's intrinsic Delaunay triangulation
-    /// ([`crate::intrinsic`]) instead of its own triangles. Default true: on raw scans, whose
+    /// Build the operators on the intrinsic Delaunay triangulation of the mesh's tufted cover
+    /// ([`IntrinsicTriangulation::tufted_delaunay`]: boundary edges Delaunay too) instead of
+    /// its own triangles. Default true: on raw scans, whose
     /// slivers give the mesh's own cotangent Laplacian large negative weights, it is several
     /// times more accurate (see the module docs); on a Delaunay mesh it changes nothing.
     pub intrinsic_delaunay: bool,
