@@ -40,9 +40,10 @@ fn errors(found: &LandmarkSet, reference: &LandmarkSet) -> Vec<(String, f64)> {
         .collect()
 }
 
-/// Measured on the four real faces (mean error per face 2.1–3.2 mm, worst landmark 10.1 mm,
-/// the left subalare of stfaces_smile); the bounds catch a regression, not the goal
-/// of 2 mm (not reached yet).
+/// Measured on the four real faces (mean error per face 2.1–2.9 mm, worst landmark 10.1 mm,
+/// the left subalare of stfaces_smile; mouth corners 0.4–2.8 mm, 5.4 and 5.6 mm with the
+/// paper's criterion alone); the bounds catch a regression, not the goal of 2 mm (not
+/// reached yet).
 #[test]
 fn landmarks_of_the_real_faces_are_near_the_manual_references() {
     for (stem, file) in [
@@ -67,7 +68,7 @@ fn landmarks_of_the_real_faces_are_near_the_manual_references() {
             "{stem}: mean {mean:.2} mm, worst {} {:.1} mm",
             worst.0, worst.1
         );
-        assert!(mean < 3.6, "{stem}: mean error {mean:.2} mm");
+        assert!(mean < 3.3, "{stem}: mean error {mean:.2} mm");
         assert!(
             worst.1 < 11.0,
             "{stem}: {} off by {:.1} mm",
@@ -77,6 +78,10 @@ fn landmarks_of_the_real_faces_are_near_the_manual_references() {
         for midline in ["prn", "sn", "ls", "li", "pg"] {
             let e = errors.iter().find(|e| e.0 == midline).unwrap().1;
             assert!(e < 5.0, "{stem}: {midline} off by {e:.1} mm");
+        }
+        for corner in ["ch_r", "ch_l"] {
+            let e = errors.iter().find(|e| e.0 == corner).unwrap().1;
+            assert!(e < 3.5, "{stem}: {corner} off by {e:.1} mm");
         }
     }
 }

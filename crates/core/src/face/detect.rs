@@ -22,8 +22,16 @@
 //!   midline (scaled down on faces narrower than the adult mean biocular width), between
 //!   `sn` and 15 mm above; `sbal` the most concave point (least minimal curvature) of the
 //!   alar base between the midline side of `al` and `sn`; `ch` the lateral end of the mouth
-//!   opening when the mouth is open, else the minimum of the maximal principal curvature k1
-//!   (the paper's criterion) beside `sto`. `en`, `ex` and `sbal` are chosen as a pair: the least
+//!   opening when the mouth is open, else the end of the lip line: traced outward from `sto`
+//!   section by section (x = const, 0.5 mm apart) along its most concave points (least
+//!   minimal curvature k2, at most 0.5 mm up or down per step), `ch` is its last point before
+//!   the concavity falls below a fifth of its median 5–15 mm from `sto`; on meshes too coarse
+//!   to trace the line (no crease of radius < 5 mm there), the lateral-most point whose
+//!   maximal principal curvature k1 is at most half the window's minimum (the paper's minimum
+//!   of k1). The paper's criterion alone found every mouth corner medial to its reference
+//!   (facefuns_f26 3.0/5.4 mm off, m46 1.3/5.6, igea 4.9/1.4); the lip line: 1.4/2.8,
+//!   0.9/2.5, 1.1/1.1 (on the open-mouthed stfaces, where the opening is used, it would give
+//!   2.5/0.7 and 1.5/1.4 against 1.1/1.3 and 0.4/1.2). `en`, `ex` and `sbal` are chosen as a pair: the least
 //!   summed curvature plus 0.001 per mm² of asymmetry between the two. Measured on the real
 //!   scans: the pairing moved the right exocanthion of stfaces_neutral from 7.7 to 1.8 mm and
 //!   left the other faces' landmarks as they were; the exocanthion window (it reached 12 mm
@@ -63,6 +71,17 @@ const ASYMMETRY_COST: f64 = 0.001;
 const PAIR_CANDIDATES: usize = 80;
 /// Range of [`width_factor`]: beyond it the exocanthia are more likely wrong than the face.
 const WIDTH_RANGE: (f64, f64) = (0.6, 1.0);
+/// Offsets from `sto` (mm, outward) where the lip line's concavity is taken as its full
+/// strength.
+const CENTRAL_LIP: (f64, f64) = (5.0, 15.0);
+/// The lip line ends (at `ch`) where its concavity falls below this fraction of its full
+/// strength.
+const LIP_FADE: f64 = 0.2;
+/// Least full strength (1/mm, a crease of radius 5 mm) for a traced lip line to be one.
+const MIN_LIP_CREASE: f64 = 0.2;
+/// Most vertical step of the lip line per horizontal step: it curves, but does not jump
+/// to the lips' other creases.
+const LIP_LINE_SLOPE: f64 = 1.0;
 /// Curvature ball radius, mm.
 const CURVATURE_RADIUS: f64 = 3.0;
 
@@ -243,6 +262,7 @@ struct Face {
     rim: Vec<bool>,
     in_region: Vec<bool>,
     profile: Vec<Option<ProfilePoint>>,
+    edges: Vec<[u32; 2]>,
 }
 
 impl Face {
@@ -284,7 +304,13 @@ impl Face {
         let rim = (0..mesh.vertex_count() as u32)
             .map(|v| conn.is_boundary_vertex(v))
             .collect();
-        let profile = midline_profile(mesh, &local);
+        let edges: Vec<[u32; 2]> = (0..conn.edge_count() as u32)
+            .map(|e| conn.edge_vertices(e))
+            .collect();
+        let profile = front_section(&edges, &local, 0.0)
+            .into_iter()
+            .map(|c| c.map(|c| c.point))
+            .collect();
         Ok(Face {
             local,
             normals,
@@ -292,6 +318,7 @@ impl Face {
             rim,
             in_region,
             profile,
+            edges,
         })
     }
 
@@ -534,20 +561,53 @@ impl Face {
         .collect()
     }
 
+    /// `ch` on one side: the lateral end of the mouth opening, else where the lip line fades
+    /// out, else (on meshes too coarse to trace the line) the paper's criterion.
     fn cheilion(&self, sto: Vec3, sign: f64) -> Option<Vec3> {
-        let near_mouth = |p: &Vec3| {
-            let x = p.x * sign;
-            (12.0..40.0).contains(&x) && (sto.y - 12.0..sto.y + 10.0).contains(&p.y)
-        };
-        let opening = (0..self.local.len())
-            .filter(|&v| self.in_region[v] && self.rim[v] && near_mouth(&self.local[v]))
+        self.mouth_opening_end(sto, sign)
+            .or_else(|| self.lip_line_end(sto, sign))
+            .or_else(|| self.least_maximal_curvature(sto, sign))
+    }
+
+    /// The most lateral rim vertex beside the mouth: the corner of an open mouth.
+    fn mouth_opening_end(&self, sto: Vec3, sign: f64) -> Option<Vec3> {
+        (0..self.local.len())
+            .filter(|&v| {
+                self.in_region[v] && self.rim[v] && beside_mouth(sto, sign, &self.local[v])
+            })
             .filter(|&v| self.local[v].z > sto.z - 25.0)
-            .max_by(|&a, &b| (self.local[a].x * sign).total_cmp(&(self.local[b].x * sign)));
-        if let Some(v) = opening {
-            return Some(self.local[v]);
+            .max_by(|&a, &b| (self.local[a].x * sign).total_cmp(&(self.local[b].x * sign)))
+            .map(|v| self.local[v])
+    }
+
+    /// The last point of the lip line ([`Self::lip_line`]) before its concavity falls below
+    /// [`LIP_FADE`] of its median over [`CENTRAL_LIP`] (for two sections running); `None`
+    /// when the line is not a crease there (median below [`MIN_LIP_CREASE`]) or never fades.
+    fn lip_line_end(&self, sto: Vec3, sign: f64) -> Option<Vec3> {
+        let line = self.lip_line(sto, sign);
+        let offset = |c: &LinePoint| (c.point.x - sto.x) * sign;
+        let mut central: Vec<f64> = line
+            .iter()
+            .filter(|c| (CENTRAL_LIP.0..CENTRAL_LIP.1).contains(&offset(c)))
+            .map(|c| c.concavity)
+            .collect();
+        central.sort_by(f64::total_cmp);
+        let full = *central.get(central.len() / 2)?;
+        if full < MIN_LIP_CREASE {
+            return None;
         }
+        let fade = LIP_FADE * full;
+        let end = line.windows(2).position(|w| {
+            offset(&w[0]) > CENTRAL_LIP.1 && w[0].concavity < fade && w[1].concavity < fade
+        })?;
+        Some(line[end.checked_sub(1)?].point)
+    }
+
+    /// The lateral-most point beside the mouth among those whose maximal principal curvature
+    /// k1 is at most half the deepest there: the end of the concave mouth corner.
+    fn least_maximal_curvature(&self, sto: Vec3, sign: f64) -> Option<Vec3> {
         let k1 = |v: usize| self.curvature[v].map_or(f64::INFINITY, |c| c.k1);
-        let window: Vec<usize> = self.window(near_mouth).collect();
+        let window: Vec<usize> = self.window(|p| beside_mouth(sto, sign, p)).collect();
         let deepest = window.iter().map(|&v| k1(v)).fold(f64::INFINITY, f64::min);
         if deepest >= 0.0 {
             return None;
@@ -558,6 +618,66 @@ impl Face {
             .max_by(|&a, &b| (self.local[a].x * sign).total_cmp(&(self.local[b].x * sign)))
             .map(|v| self.local[v])
     }
+
+    /// The closure line of the lips traced outward from `sto` on one side: in each section
+    /// x = const (0.5 mm apart), of the front-most surface points within
+    /// [`LIP_LINE_SLOPE`] × 0.5 mm (vertically) of the previous one, the most concave across
+    /// the line (least minimal principal curvature k2, interpolated along the edge the section
+    /// crosses). Ends where the surface does (no such point for more than 3 mm) or 45 mm out.
+    fn lip_line(&self, sto: Vec3, sign: f64) -> Vec<LinePoint> {
+        let curvature = |v: u32| self.curvature[v as usize].filter(|_| !self.rim[v as usize]);
+        let near = |p: Vec3| {
+            let x = (p.x - sto.x) * sign;
+            (-1.0..46.0).contains(&x) && (p.y - sto.y).abs() < 16.0 && p.z > sto.z - 25.0
+        };
+        let edges: Vec<[u32; 2]> = self
+            .edges
+            .iter()
+            .copied()
+            .filter(|&[a, b]| {
+                near(self.local[a as usize])
+                    && near(self.local[b as usize])
+                    && (curvature(a).is_some() || curvature(b).is_some())
+            })
+            .collect();
+        let concavity = |c: &SectionCrossing| {
+            let [a, b] = c.edge;
+            match (curvature(a), curvature(b)) {
+                (Some(ka), Some(kb)) => -(ka.k2 + (kb.k2 - ka.k2) * c.t),
+                (Some(k), None) | (None, Some(k)) => -k.k2,
+                (None, None) => f64::NEG_INFINITY,
+            }
+        };
+        let mut line = Vec::new();
+        let (mut y, mut gap) = (sto.y, 0.0);
+        let mut offset = PROFILE_STEP;
+        while offset <= 45.0 && gap <= 3.0 {
+            let best = front_section(&edges, &self.local, sto.x + sign * offset)
+                .into_iter()
+                .flatten()
+                .filter(|c| (c.point.y - y).abs() <= LIP_LINE_SLOPE * PROFILE_STEP)
+                .map(|c| LinePoint {
+                    point: c.point,
+                    concavity: concavity(&c),
+                })
+                .max_by(|a, b| a.concavity.total_cmp(&b.concavity));
+            match best {
+                Some(c) => {
+                    y = c.point.y;
+                    gap = 0.0;
+                    line.push(c);
+                }
+                None => gap += PROFILE_STEP,
+            }
+            offset += PROFILE_STEP;
+        }
+        line
+    }
+}
+
+/// Whether `p` is in the mouth-corner window on the side `sign` of `sto`.
+fn beside_mouth(sto: Vec3, sign: f64, p: &Vec3) -> bool {
+    (12.0..40.0).contains(&(p.x * sign)) && (sto.y - 12.0..sto.y + 10.0).contains(&p.y)
 }
 
 /// The face's width relative to an adult's: the biocular width `ex_r–ex_l` over its adult
@@ -584,26 +704,41 @@ fn chord_offset(a: Vec3, b: Vec3) -> Option<impl Fn(&Vec3) -> f64> {
         .then_some(move |p: &Vec3| ((p.z - a.z) * dy - (p.y - a.y) * dz) / length * dy.signum())
 }
 
-/// The front-most intersection of the surface with the plane x = 0 in each 0.5 mm bin of y.
-fn midline_profile(mesh: &TriMesh, local: &[Vec3]) -> Vec<Option<ProfilePoint>> {
+/// Where an edge `[a, b]` crosses a section plane: at `a + t (b − a)`.
+#[derive(Clone, Copy, Debug)]
+struct SectionCrossing {
+    point: Vec3,
+    edge: [u32; 2],
+    t: f64,
+}
+
+/// A point of the lip line with its concavity across the line (−k2, 1/mm).
+#[derive(Clone, Copy, Debug)]
+struct LinePoint {
+    point: Vec3,
+    concavity: f64,
+}
+
+/// The front-most intersection of the surface (its `edges`) with the plane x = `x` in each
+/// 0.5 mm bin of y over [`PROFILE_RANGE`].
+fn front_section(edges: &[[u32; 2]], local: &[Vec3], x: f64) -> Vec<Option<SectionCrossing>> {
     let bins = ((PROFILE_RANGE.1 - PROFILE_RANGE.0) / PROFILE_STEP) as usize;
-    let mut profile: Vec<Option<ProfilePoint>> = vec![None; bins];
-    let conn = mesh.connectivity();
-    for e in 0..conn.edge_count() as u32 {
-        let [a, b] = conn.edge_vertices(e);
-        let (p, q) = (local[a as usize], local[b as usize]);
-        if (p.x > 0.0) == (q.x > 0.0) || p.x == q.x {
+    let mut section: Vec<Option<SectionCrossing>> = vec![None; bins];
+    for &edge in edges {
+        let (p, q) = (local[edge[0] as usize], local[edge[1] as usize]);
+        if (p.x > x) == (q.x > x) || p.x == q.x {
             continue;
         }
-        let point = p.lerp(q, p.x / (p.x - q.x));
+        let t = (p.x - x) / (p.x - q.x);
+        let point = p.lerp(q, t);
         let k = ((point.y - PROFILE_RANGE.0) / PROFILE_STEP).floor();
         if k < 0.0 || k as usize >= bins || point.z < -90.0 {
             continue;
         }
-        let slot = &mut profile[k as usize];
-        if slot.is_none_or(|s| point.z > s.z) {
-            *slot = Some(point);
+        let slot = &mut section[k as usize];
+        if slot.is_none_or(|s| point.z > s.point.z) {
+            *slot = Some(SectionCrossing { point, edge, t });
         }
     }
-    profile
+    section
 }
