@@ -25,8 +25,9 @@ the JSON files can be regenerated with
 
 Other commands:
     render <stem> <out.png> [--view yaw,pitch] [--center x,y,z] [--size mm]
-           [--res mm_per_px] [--curv] [--grid mm] [--marks]
-        (center is given in the FRONTAL frame; --marks overlays PICKS results)
+           [--res mm_per_px] [--curv] [--grid mm] [--marks] [--extra landmarks.json]
+        (center is given in the FRONTAL frame; --marks overlays PICKS results, --extra the
+        landmarks of another file, e.g. `trimetric landmarks` output, in white capitals)
     pick <stem> <view yaw,pitch> <u> <v>     (print the first ray hit, frontal frame)
 
 View convention: camera direction w (from the scene towards the camera) is
@@ -550,6 +551,14 @@ def main(argv):
         if "--marks" in flags:
             cols = [(255, 0, 0), (0, 160, 0), (0, 0, 255), (200, 0, 200), (0, 150, 150), (200, 120, 0)]
             marks = [(n, p, cols[k % len(cols)]) for k, (n, p) in enumerate(resolved_marks(mesh).items())]
+        if "extra" in opts:
+            # another landmark file (file coordinates; e.g. a detector's output), drawn in
+            # white with its names in capitals, next to the references
+            with open(opts["extra"]) as fh:
+                other = json.load(fh)["landmarks"]
+            marks = (marks or []) + [
+                (n.upper(), mesh.to_frontal(np.array([l["position"]], float))[0], (255, 255, 255))
+                for n, l in other.items()]
         im = render(mesh, yaw, pitch, c, sz, float(opts["res"]), curv="--curv" in flags,
                     grid=float(opts["grid"]) if opts["grid"] else None, marks=marks)
         im.save(out)
