@@ -71,3 +71,23 @@ pub fn tetrahedron() -> TriMesh {
         &[[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
     )
 }
+
+/// Each triangle split into four at its edge midpoints. The surface is the same set of flat
+/// pieces, so every distance on it is unchanged; the original vertices keep their indices.
+pub fn midpoint_subdivision(mesh: &TriMesh) -> TriMesh {
+    let mut points = mesh.positions().to_vec();
+    let mut midpoints = std::collections::HashMap::new();
+    let mut midpoint = |a: u32, b: u32| {
+        *midpoints.entry((a.min(b), a.max(b))).or_insert_with(|| {
+            let m = (mesh.position(a) + mesh.position(b)) * 0.5;
+            points.push(m);
+            points.len() as u32 - 1
+        })
+    };
+    let mut faces = Vec::with_capacity(4 * mesh.faces().len());
+    for &[a, b, c] in mesh.faces() {
+        let (ab, bc, ca) = (midpoint(a, b), midpoint(b, c), midpoint(c, a));
+        faces.extend([[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]);
+    }
+    TriMesh::new(points, faces).unwrap()
+}

@@ -4,6 +4,7 @@
 use proptest::prelude::*;
 use trimetric::geodesic::directions::{DirectionOptions, DirectionSolver};
 use trimetric::geodesic::edge::{self, EdgeGraph};
+use trimetric::geodesic::exact::ExactSolver;
 use trimetric::geodesic::{solve, DistanceField, Method};
 use trimetric::{shapes, SurfacePoint, TriMesh, Vec3};
 
@@ -434,11 +435,52 @@ fn on_real_face_scans_directions_stay_within_a_percent_of_exact() {
     }
 }
 
+/// Splitting every face into four does not change the surface, so exact distances at the
+/// original vertices stay what they were: the new vertices are flat (angle sum 2π; inside the
+/// mesh lines pass straight through them, on the rim they are straight boundary points), and
+/// windows must cross them without being bent or lost. A jittered sphere (convex vertices and
+/// saddles), a torus and a piece of the bundled face scan (rim, slivers).
+#[test]
+fn exact_distances_do_not_change_when_every_face_is_split_in_four() {
+    let face = trimetric::io::read(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/facefuns_f26.ply"),
+    )
+    .unwrap();
+    let tip = face.positions()[11366];
+    let near_tip: Vec<u32> = (0..face.vertex_count() as u32)
+        .filter(|&v| (face.position(v) - tip).norm() < 25.0)
+        .collect();
+    let (piece, _) = face.submesh(&near_tip).unwrap();
+    for (name, mesh) in [
+        ("jittered sphere", shapes::jittered_sphere(1.0, 3, 0.3, 7)),
+        ("torus", shapes::torus(1.0, 0.3, 40, 16)),
+        ("face piece", piece),
+    ] {
+        let finer = crate::common::midpoint_subdivision(&mesh);
+        let field = |m: &TriMesh| {
+            ExactSolver::new(m)
+                .unwrap()
+                .distances(&[SurfacePoint::Vertex(0)])
+        };
+        let (before, after) = (field(&mesh), field(&finer));
+        let mut worst = 0f64;
+        for v in 0..mesh.vertex_count() as u32 {
+            let (b, a) = (before.get(v).unwrap(), after.get(v).unwrap());
+            worst = worst.max((a - b).abs() / b.max(1e-9));
+        }
+        eprintln!(
+            "{name}: {} vertices, worst relative change {worst:.1e}",
+            mesh.vertex_count()
+        );
+        assert!(worst < 1e-11, "{name}: {worst}");
+    }
+}
+
 #[test]
 fn straightened_paths_are_never_longer_and_reach_the_exact_length() {
     let mesh = shapes::icosphere(1.0, 4);
     let src = [SurfacePoint::Vertex(0)];
-    let mut exact = trimetric::geodesic::exact::ExactSolver::new(&mesh).unwrap();
+    let mut exact = ExactSolver::new(&mesh).unwrap();
     exact.distances(&src);
     for method in [
         Method::Directions(DirectionOptions::default()),
