@@ -438,7 +438,7 @@ fn on_real_face_scans_directions_stay_within_a_percent_of_exact() {
 /// Splitting every face into four does not change the surface, so exact distances at the
 /// original vertices stay what they were: the new vertices are flat (angle sum 2π; inside the
 /// mesh lines pass straight through them, on the rim they are straight boundary points), and
-/// windows must cross them without being bent or lost. A jittered sphere (convex vertices and
+/// windows must cross them without being bent, lost or split. A jittered sphere (convex vertices and
 /// saddles), a torus and a piece of the bundled face scan (rim, slivers).
 #[test]
 fn exact_distances_do_not_change_when_every_face_is_split_in_four() {
@@ -458,21 +458,28 @@ fn exact_distances_do_not_change_when_every_face_is_split_in_four() {
     ] {
         let finer = crate::common::midpoint_subdivision(&mesh);
         let field = |m: &TriMesh| {
-            ExactSolver::new(m)
-                .unwrap()
-                .distances(&[SurfacePoint::Vertex(0)])
+            let mut solver = ExactSolver::new(m).unwrap();
+            let field = solver.distances(&[SurfacePoint::Vertex(0)]);
+            (field, solver.peak_windows())
         };
-        let (before, after) = (field(&mesh), field(&finer));
+        let ((before, coarse_windows), (after, fine_windows)) = (field(&mesh), field(&finer));
         let mut worst = 0f64;
         for v in 0..mesh.vertex_count() as u32 {
             let (b, a) = (before.get(v).unwrap(), after.get(v).unwrap());
             worst = worst.max((a - b).abs() / b.max(1e-9));
         }
         eprintln!(
-            "{name}: {} vertices, worst relative change {worst:.1e}",
+            "{name}: {} vertices, worst relative change {worst:.1e}, windows {coarse_windows} -> \
+             {fine_windows}",
             mesh.vertex_count()
         );
         assert!(worst < 1e-11, "{name}: {worst}");
+        // Twice the edge length carries about twice the windows (2.3–2.5× measured); without
+        // joining the windows split by flat vertices it was 5.8–7.2×.
+        assert!(
+            fine_windows < 3 * coarse_windows,
+            "{name}: windows {coarse_windows} -> {fine_windows}"
+        );
     }
 }
 

@@ -23,6 +23,13 @@
 //!   sum ≥ 2π), boundary vertices with angle sum ≥ π and vertices joining several fans become
 //!   pseudo-sources, emitting windows into every face around them: only there can shortest
 //!   paths turn (around a hole's corner, over a saddle).
+//! - Light passing on both sides of a flat vertex (angle sum 2π: it does not bend paths)
+//!   arrives on the edges beyond as two windows from the same source; they are joined into
+//!   one while both wait to cross. Without that, every line from a source through a flat
+//!   vertex split the windows behind it for good: a 10k icosphere with every face split in
+//!   four (same surface, 30k flat vertices) held 4.03 million windows instead of 1.03
+//!   million (1.77 → 0.66 s); scans have no flat vertices, CAD models and subdivided or
+//!   remeshed surfaces have many.
 //! - Windows are processed in order of their smallest distance, so a point-to-point query
 //!   can stop as soon as the smallest queued distance passes the targets' distances. The
 //!   queue holds half-edges: all windows waiting to cross the same face go together, read

@@ -429,10 +429,12 @@ impl Run {
         self.merge_segments(min_len);
         if self.segments.iter().any(|seg| seg.owner == NEW) {
             self.rebuild_range(s, &list[start..end], &new);
-            self.live_windows += self.replacement.len();
-            self.live_windows -= end - start;
-            self.peak_windows = self.peak_windows.max(self.live_windows);
+            let inserted = self.replacement.len();
             list.splice(start..end, self.replacement.drain(..));
+            let joined = join_same_light(&mut list, start, start + inserted, s.edge_len[e]);
+            self.live_windows += inserted;
+            self.live_windows -= end - start + joined;
+            self.peak_windows = self.peak_windows.max(self.live_windows);
         }
         self.edge_windows[e] = list;
     }
@@ -581,6 +583,41 @@ impl Run {
             self.expanded_at[vi] = self.queue.push(d, Task::Vertex(v));
         }
     }
+}
+
+/// Two windows whose sources differ by less than this (relative to the distances involved)
+/// carry the same light.
+const SAME_LIGHT_REL: f64 = 1e-12;
+
+/// Joins each window of `list[from..to]` (just inserted) with a neighbour that carries the same
+/// light: adjacent, both still waiting to cross the same face, from the same source (to
+/// rounding). Light passing on both sides of a flat vertex arrives as two such windows, and
+/// without joining every line from a source through a flat vertex would split the windows
+/// behind it. Returns how many windows were joined away.
+fn join_same_light(list: &mut Vec<Window>, from: usize, to: usize, len: f64) -> usize {
+    let same = |a: &Window, b: &Window| {
+        let scale = SAME_LIGHT_REL * (a.sigma + a.src[0].abs() + a.src[1].abs() + len);
+        a.state == State::Queued
+            && b.state == State::Queued
+            && a.into_first == b.into_first
+            && b.lo - a.hi <= MIN_WINDOW_REL * len
+            && (a.src[0] - b.src[0]).abs() <= scale
+            && (a.src[1] - b.src[1]).abs() <= scale
+            && (a.sigma - b.sigma).abs() <= scale
+    };
+    let (lo, hi) = (from.saturating_sub(1), (to + 1).min(list.len()));
+    let mut joined = 0;
+    let mut i = lo;
+    while i + 1 < hi - joined {
+        if same(&list[i], &list[i + 1]) {
+            list[i].hi = list[i + 1].hi;
+            list.remove(i + 1);
+            joined += 1;
+        } else {
+            i += 1;
+        }
+    }
+    joined
 }
 
 /// The faces a source point touches, each with the point's barycentric coordinates there.
