@@ -42,10 +42,11 @@ const NORMS: [(&str, &str, f64); 9] = [
 const MIN_PAIRS: usize = 6;
 
 /// Largest spread of the best scale's log ratios for the scan to count as a face. Measured
-/// with the scale search: the shared faces and statues 0.09–0.17 (facefuns 0.09 and 0.14,
+/// with the scale search: the shared faces and statues 0.09–0.20 (facefuns 0.10 and 0.14,
 /// stfaces 0.17 and 0.13, the range map 0.09, nefertiti 0.13, laurana 0.12, igea 0.11,
-/// demosthenes 0.16); things that are not faces 0.26 (a bunny), 0.33 (the Stanford bunny),
-/// 0.37 (the armadillo). Landmarks that spread wider are on no face's features.
+/// demosthenes 0.20 — 0.16 before the lip-line cheilion; its beard hides the mouth); things
+/// that are not faces 0.26 (a bunny), 0.34 (the Stanford bunny), 0.37 (the armadillo).
+/// Landmarks that spread wider are on no face's features.
 const MAX_SPREAD: f64 = 0.22;
 
 /// Range of life-size bounding-box diagonals the ladder covers (a face mask to a bust), mm.
