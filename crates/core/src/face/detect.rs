@@ -640,12 +640,12 @@ impl Face {
                     && (curvature(a).is_some() || curvature(b).is_some())
             })
             .collect();
+        // Edges are kept only with a curvature at one end at least.
         let concavity = |c: &SectionCrossing| {
-            let [a, b] = c.edge;
-            match (curvature(a), curvature(b)) {
-                (Some(ka), Some(kb)) => -(ka.k2 + (kb.k2 - ka.k2) * c.t),
-                (Some(k), None) | (None, Some(k)) => -k.k2,
-                (None, None) => f64::NEG_INFINITY,
+            let [ka, kb] = c.edge.map(|v| curvature(v).map(|k| k.k2));
+            -match (ka, kb) {
+                (Some(ka), Some(kb)) => ka + (kb - ka) * c.t,
+                (one, other) => one.or(other).unwrap_or_default(),
             }
         };
         let mut line = Vec::new();
