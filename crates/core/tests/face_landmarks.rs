@@ -42,7 +42,8 @@ fn errors(found: &LandmarkSet, reference: &LandmarkSet) -> Vec<(String, f64)> {
 
 /// Measured on the four real faces (mean error per face 2.1–2.9 mm, worst landmark 10.1 mm,
 /// the left subalare of stfaces_smile; mouth corners 0.4–2.8 mm, 5.4 and 5.6 mm with the
-/// paper's criterion alone); the bounds catch a regression, not the goal of 2 mm (not
+/// paper's criterion alone; `sto` 0.5–2.2 mm, 6.1 on the open-mouthed smile while it was
+/// snapped onto a lip); the bounds catch a regression, not the goal of 2 mm (not
 /// reached yet).
 #[test]
 fn landmarks_of_the_real_faces_are_near_the_manual_references() {
@@ -79,6 +80,8 @@ fn landmarks_of_the_real_faces_are_near_the_manual_references() {
             let e = errors.iter().find(|e| e.0 == midline).unwrap().1;
             assert!(e < 5.0, "{stem}: {midline} off by {e:.1} mm");
         }
+        let e = errors.iter().find(|e| e.0 == "sto").unwrap().1;
+        assert!(e < 3.0, "{stem}: sto off by {e:.1} mm");
         for corner in ["ch_r", "ch_l"] {
             let e = errors.iter().find(|e| e.0 == corner).unwrap().1;
             assert!(e < 3.5, "{stem}: {corner} off by {e:.1} mm");

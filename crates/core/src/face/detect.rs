@@ -9,11 +9,15 @@
 //!   the most forward profile point within 12 mm of the tip; `n` the profile point deepest
 //!   behind the chord from `prn` to the glabella (most forward point 35–85 mm above); `sn` the
 //!   point deepest behind the chord from `prn` to the upper lip (most forward point 14–38 mm
-//!   below); `pg` the most forward point 20–55 mm below `sto`; `sto` the middle of the
-//!   mouth opening when the profile has a gap there, else the point deepest behind the chord
-//!   from the upper lip to `pg`; `ls` and `li` the points farthest in front of the chords
-//!   `sn`–`sto` and `sto`–`pg`; `gn` the point of the chin contour below `pg` farthest along
-//!   (down + forward)/√2, i.e. where the contour turns from facing forward to facing down.
+//!   below); `pg` the most forward point 35–75 mm below `sn`; `ls` and `li` the points
+//!   farthest in front of the chords `sn`–`pg` and `ls`–`pg`; `sto`, when the mouth is open
+//!   (the scan's rim crosses the mid-sagittal plane between the lips), the middle of the
+//!   opening there, halfway between the lips' rims: in the air, as anthropometry places it
+//!   (reported as it is, not snapped to the surface; its `vertex` is the nearest one) —
+//!   snapped onto a lip it was 5.5 mm off on the smiling stfaces scan, now 1.3 mm; else the
+//!   most concave (least minimal curvature) midline vertex between the lips, the closure
+//!   line; `gn` the point of the chin contour below `pg` farthest along (down + forward)/√2,
+//!   i.e. where the contour turns from facing forward to facing down.
 //! - **Bilateral** (searched in mirrored windows on both sides):
 //!   `en` the most concave point (least mean curvature) of the inner eye region 8–26 mm from
 //!   the midline and 16 mm below to 2 mm above `n`; `ex` the most concave point of the eye
@@ -183,9 +187,12 @@ pub(super) fn detect_at_scale(mesh: &TriMesh, units: Units, scale: f64) -> Resul
     };
     for name in LANDMARK_NAMES {
         match found.get(name) {
-            Some(&(local, confidence)) => {
-                let point = fit.frame.to_world(local);
-                let hit = index.closest_point(&scaled, point);
+            Some(found) => {
+                let point = fit.frame.to_world(found.point);
+                let hit = found
+                    .on_surface
+                    .then(|| index.closest_point(&scaled, point))
+                    .flatten();
                 let position = hit.map_or(point, |h| h.point);
                 let vertex = index.nearest_vertex(&scaled, position).unwrap_or(0);
                 set.landmarks.insert(
@@ -193,7 +200,7 @@ pub(super) fn detect_at_scale(mesh: &TriMesh, units: Units, scale: f64) -> Resul
                     Landmark {
                         position: position * (1.0 / mm),
                         vertex,
-                        confidence: (confidence * fit.confidence).clamp(0.0, 1.0),
+                        confidence: (found.confidence * fit.confidence).clamp(0.0, 1.0),
                     },
                 );
             }
@@ -250,6 +257,49 @@ fn cloud_too_small(mesh_mm: &TriMesh) -> bool {
     mesh_mm.bounding_box().is_none_or(|b| b.diagonal() < 40.0)
 }
 
+/// A landmark as found: its face-frame position and confidence.
+#[derive(Clone, Copy, Debug)]
+struct Found {
+    point: Vec3,
+    confidence: f64,
+    /// Snapped to the nearest surface point when reported (all but an open mouth's `sto`).
+    on_surface: bool,
+}
+
+impl Found {
+    fn on_surface(point: Vec3, confidence: f64) -> Found {
+        Found {
+            point,
+            confidence,
+            on_surface: true,
+        }
+    }
+
+    /// A landmark read off the midline profile.
+    fn on_profile(point: Vec3) -> Found {
+        Found::on_surface(point, 0.9)
+    }
+}
+
+/// Where the stomion is: on the closure line of closed lips, or in an open mouth.
+#[derive(Clone, Copy, Debug)]
+enum Stomion {
+    OnSurface(Vec3),
+    InOpening(Vec3),
+}
+
+impl Stomion {
+    fn found(self) -> Found {
+        match self {
+            Stomion::OnSurface(point) => Found::on_profile(point),
+            Stomion::InOpening(point) => Found {
+                on_surface: false,
+                ..Found::on_profile(point)
+            },
+        }
+    }
+}
+
 /// A point of the midline profile: frame coordinates.
 type ProfilePoint = Vec3;
 
@@ -263,6 +313,8 @@ struct Face {
     in_region: Vec<bool>,
     profile: Vec<Option<ProfilePoint>>,
     edges: Vec<[u32; 2]>,
+    /// The edges on the scan's rim (one face only).
+    rim_edges: Vec<[u32; 2]>,
 }
 
 impl Face {
@@ -307,6 +359,10 @@ impl Face {
         let edges: Vec<[u32; 2]> = (0..conn.edge_count() as u32)
             .map(|e| conn.edge_vertices(e))
             .collect();
+        let rim_edges = (0..conn.edge_count() as u32)
+            .filter(|&e| conn.is_boundary_edge(e))
+            .map(|e| edges[e as usize])
+            .collect();
         let profile = front_section(&edges, &local, 0.0)
             .into_iter()
             .map(|c| c.map(|c| c.point))
@@ -319,17 +375,15 @@ impl Face {
             in_region,
             profile,
             edges,
+            rim_edges,
         })
     }
 
-    /// Every landmark found, with its frame position and a confidence.
-    fn landmarks(&self) -> BTreeMap<&'static str, (Vec3, f64)> {
-        let mut found = BTreeMap::new();
-        let midline = self.midline();
-        for (name, point) in &midline {
-            found.insert(*name, (*point, 0.9));
-        }
-        let at = |name: &str| midline.get(name).copied();
+    /// Every landmark found.
+    fn landmarks(&self) -> BTreeMap<&'static str, Found> {
+        let mut found = self.midline();
+        let midline = found.clone();
+        let at = |name: &str| midline.get(name).map(|f| f.point);
         let local = |v: Option<usize>| v.map(|v| self.local[v]);
         // Records a left/right pair of landmarks (either may be missing).
         let mut put = |base: &str, pair: [Option<Vec3>; 2], confidence: f64| {
@@ -340,7 +394,7 @@ impl Face {
                     .find(|n| **n == format!("{base}_{side}"))
                     .copied()
                     .unwrap_or("");
-                found.insert(name, (point, confidence));
+                found.insert(name, Found::on_surface(point, confidence));
             }
         };
         // The side index of a sign: 0 for the right (−1), 1 for the left (+1).
@@ -370,15 +424,15 @@ impl Face {
     }
 
     /// The midline landmarks from the profile.
-    fn midline(&self) -> BTreeMap<&'static str, Vec3> {
+    fn midline(&self) -> BTreeMap<&'static str, Found> {
         let mut out = BTreeMap::new();
         let Some(prn) = self.profile_max(-12.0, 12.0, |p| p.z) else {
             return out;
         };
-        out.insert("prn", prn);
+        out.insert("prn", Found::on_profile(prn));
         if let Some(glabella) = self.profile_max(prn.y + 35.0, prn.y + 85.0, |p| p.z) {
             if let Some(n) = self.profile_max(prn.y + 20.0, glabella.y, |p| -p.z) {
-                out.insert("n", n);
+                out.insert("n", Found::on_profile(n));
             }
         }
         let Some(upper_lip) = self.profile_max(prn.y - 38.0, prn.y - 14.0, |p| p.z) else {
@@ -387,27 +441,27 @@ impl Face {
         let Some(sn) = self.deepest_behind(prn, upper_lip) else {
             return out;
         };
-        out.insert("sn", sn);
+        out.insert("sn", Found::on_profile(sn));
         let Some(pg) = self.profile_max(sn.y - 75.0, sn.y - 35.0, |p| p.z) else {
             return out;
         };
         if !self.profile_end_near(pg.y) {
-            out.insert("pg", pg);
+            out.insert("pg", Found::on_profile(pg));
         }
         let Some(ls) = self.farthest_front_within(sn, pg, sn.y - 18.0, sn.y - 4.0) else {
             return out;
         };
-        out.insert("ls", ls);
+        out.insert("ls", Found::on_profile(ls));
         let Some(li) = self.farthest_front_within(ls, pg, ls.y - 25.0, ls.y - 6.0) else {
             return out;
         };
-        out.insert("li", li);
+        out.insert("li", Found::on_profile(li));
         if let Some(sto) = self.stomion(ls, li) {
-            out.insert("sto", sto);
+            out.insert("sto", sto.found());
         }
         if let Some(gn) = self.profile_max(pg.y - 30.0, pg.y, |p| p.z - p.y) {
             if !self.profile_end_near(gn.y) {
-                out.insert("gn", gn);
+                out.insert("gn", Found::on_profile(gn));
             }
         }
         out
@@ -448,23 +502,34 @@ impl Face {
             .max_by(|p, q| offset(p).total_cmp(&offset(q)))
     }
 
-    /// The middle of the mouth opening (the rim vertices within 4 mm of the midline between
-    /// the lips) when the mouth is open; else the midline vertex between the lips that is
-    /// most concave across them (least minimal curvature), the closure line.
-    fn stomion(&self, ls: Vec3, li: Vec3) -> Option<Vec3> {
-        let between = |p: &Vec3| p.x.abs() < 4.0 && p.y > li.y && p.y < ls.y;
-        let rim: Vec<Vec3> = (0..self.local.len())
-            .filter(|&v| self.in_region[v] && self.rim[v] && between(&self.local[v]))
-            .map(|v| self.local[v])
-            .collect();
-        if !rim.is_empty() {
-            let sum = rim.iter().fold(Vec3::ZERO, |a, &p| a + p);
-            return Some(sum * (1.0 / rim.len() as f64));
+    /// The middle of the mouth opening on the midline (halfway between the upper and the lower
+    /// lip's rim there: in the air, as anthropometry places it) when the mouth is open; else
+    /// the midline vertex between the lips that is most concave across them (least minimal
+    /// curvature), the closure line.
+    fn stomion(&self, ls: Vec3, li: Vec3) -> Option<Stomion> {
+        if let Some(middle) = self.midline_opening(ls, li) {
+            return Some(Stomion::InOpening(middle));
         }
         let k2 = |v: usize| self.curvature[v].map_or(f64::INFINITY, |c| c.k2);
         self.window(|p| p.x.abs() < 2.0 && p.y > li.y + 1.0 && p.y < ls.y - 1.0)
             .min_by(|&a, &b| k2(a).total_cmp(&k2(b)))
-            .map(|v| self.local[v])
+            .map(|v| Stomion::OnSurface(self.local[v]))
+    }
+
+    /// The midpoint of the highest and the lowest point where the scan's rim crosses the
+    /// mid-sagittal plane between the lips, if it crosses there twice or more (an open mouth).
+    fn midline_opening(&self, ls: Vec3, li: Vec3) -> Option<Vec3> {
+        let crossings: Vec<Vec3> = (self.rim_edges.iter())
+            .filter_map(|&[a, b]| {
+                let (p, q) = (self.local[a as usize], self.local[b as usize]);
+                ((p.x > 0.0) != (q.x > 0.0)).then(|| p.lerp(q, p.x / (p.x - q.x)))
+            })
+            .filter(|c| c.y > li.y && c.y < ls.y && c.z > li.z.min(ls.z) - 15.0)
+            .collect();
+        let by_height = |a: &&Vec3, b: &&Vec3| a.y.total_cmp(&b.y);
+        let lowest = crossings.iter().min_by(by_height)?;
+        let highest = crossings.iter().max_by(by_height)?;
+        (crossings.len() >= 2).then(|| (*lowest + *highest) * 0.5)
     }
 
     /// Whether the profile ends (no surface) within 2 mm below `y`: a point there may be the

@@ -62,7 +62,8 @@ impl Units {
 /// One landmark: a point of the surface.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Landmark {
-    /// Position on the surface.
+    /// Position on the surface (detected landmarks: all but the stomion of an open mouth,
+    /// which is the middle of the opening).
     pub position: Vec3,
     /// The mesh vertex nearest to the position.
     #[serde(default)]
