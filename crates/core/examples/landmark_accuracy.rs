@@ -7,6 +7,11 @@
 //! `LOCAL_MIRROR=1` adds, for the midline landmarks, where the surface within 15 mm of the
 //! detected point is most mirror-symmetric (the offset of the best plane parallel to the
 //! mid-sagittal one, searched ±6 mm in 0.25 mm steps) and where the reference lies.
+//!
+//! Where a second, independent annotation exists (`tests/data/landmarks/second/`), each face
+//! also gets the mean error against it and against the midpoint of the two annotations, and
+//! the mean distance between the two annotations themselves (how reproducible the manual
+//! reference is).
 
 use std::path::Path;
 use std::time::Instant;
@@ -50,6 +55,7 @@ fn main() {
         .unwrap_or_else(|| root.join("../../../shared/data"))
         .join("faces");
     let mut all = Vec::new();
+    let mut with_second = Vec::new();
     for (stem, file) in FACES {
         if !only.is_empty() && !only.iter().any(|o| o == stem) {
             continue;
@@ -104,10 +110,85 @@ fn main() {
             errors.len(),
             found.warnings
         );
+        let second = root.join(format!("tests/data/landmarks/second/{stem}.json"));
+        if second.exists() {
+            let second = LandmarkSet::load(&second).unwrap();
+            let c = compare_annotations(&found.landmarks, &reference, &second);
+            println!(
+                "  second annotation: mean {:.2} mm; midpoint of the two {:.2} mm; \
+                 the two annotations differ by {:.2} mm (over {})",
+                c.to_second, c.to_midpoint, c.between, c.count
+            );
+            with_second.push(c);
+        }
         all.extend(errors);
     }
     let mean = all.iter().sum::<f64>() / all.len().max(1) as f64;
     println!("overall mean {mean:.2} mm over {}", all.len());
+    if !with_second.is_empty() {
+        let n: usize = with_second.iter().map(|c| c.count).sum();
+        let total = |f: fn(&Comparison) -> f64| {
+            with_second
+                .iter()
+                .map(|c| f(c) * c.count as f64)
+                .sum::<f64>()
+                / n as f64
+        };
+        println!(
+            "faces with two annotations ({n} landmarks): detector to the first {:.2} mm, to \
+             the second {:.2}, to their midpoint {:.2}; the two annotations differ by {:.2}",
+            total(|c| c.to_first),
+            total(|c| c.to_second),
+            total(|c| c.to_midpoint),
+            total(|c| c.between)
+        );
+    }
+}
+
+/// Mean distances (mm) over the landmarks found and in both annotations.
+struct Comparison {
+    count: usize,
+    to_first: f64,
+    to_second: f64,
+    to_midpoint: f64,
+    between: f64,
+}
+
+fn compare_annotations(
+    found: &LandmarkSet,
+    first: &LandmarkSet,
+    second: &LandmarkSet,
+) -> Comparison {
+    let mm = first.units.millimetres();
+    let mut sums = [0.0; 4];
+    let mut count = 0;
+    for name in LANDMARK_NAMES {
+        let (Some(f), Some(a), Some(b)) = (
+            found.position(name),
+            first.position(name),
+            second.position(name),
+        ) else {
+            continue;
+        };
+        let midpoint = a.lerp(b, 0.5);
+        for (sum, d) in sums.iter_mut().zip([
+            f.distance(a),
+            f.distance(b),
+            f.distance(midpoint),
+            a.distance(b),
+        ]) {
+            *sum += d * mm;
+        }
+        count += 1;
+    }
+    let mean = |s: f64| s / count.max(1) as f64;
+    Comparison {
+        count,
+        to_first: mean(sums[0]),
+        to_second: mean(sums[1]),
+        to_midpoint: mean(sums[2]),
+        between: mean(sums[3]),
+    }
 }
 
 /// For each midline landmark: the lateral offset (mm, towards the subject's left) of the plane

@@ -89,6 +89,58 @@ fn landmarks_of_the_real_faces_are_near_the_manual_references() {
     }
 }
 
+fn second_reference(stem: &str) -> LandmarkSet {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/landmarks/second")
+        .join(format!("{stem}.json"));
+    LandmarkSet::load(&path).unwrap()
+}
+
+/// Against two independent manual annotations (`tests/data/landmarks/second/`): measured 2.41
+/// mm to the first, 2.29 to the second and 2.00 to their midpoint over the 72 landmarks,
+/// while the two annotations differ by 2.64 mm. The detector must stay closer to each
+/// annotator than they are to each other, and near their midpoint.
+#[test]
+fn landmarks_are_as_close_to_each_annotator_as_the_annotators_are_to_each_other() {
+    let mut sums = [0.0; 4];
+    let mut count = 0;
+    for stem in [
+        "facefuns_f26",
+        "facefuns_m46",
+        "stfaces_neutral",
+        "stfaces_smile",
+    ] {
+        let Some(mesh) = face(&format!("{stem}.ply")) else {
+            return;
+        };
+        let found = detect(&mesh, Units::Mm).landmarks;
+        let (first, second) = (reference(stem), second_reference(stem));
+        for (name, a) in &first.landmarks {
+            let b = second.position(name).unwrap();
+            let f = found.position(name).unwrap();
+            let midpoint = a.position.lerp(b, 0.5);
+            let distances = [
+                f.distance(a.position),
+                f.distance(b),
+                f.distance(midpoint),
+                a.position.distance(b),
+            ];
+            for (sum, d) in sums.iter_mut().zip(distances) {
+                *sum += d;
+            }
+            count += 1;
+        }
+    }
+    let [to_first, to_second, to_midpoint, between] = sums.map(|s| s / count as f64);
+    eprintln!(
+        "to the first {to_first:.2} mm, the second {to_second:.2}, the midpoint \
+         {to_midpoint:.2}; the annotations differ by {between:.2}"
+    );
+    assert_eq!(count, 72);
+    assert!(to_first < between && to_second < between);
+    assert!(to_midpoint < 2.25, "{to_midpoint:.2} mm from the midpoint");
+}
+
 /// A random-looking rotation about a skew axis by `angle`, as a function on points.
 fn rigid_motion(angle: f64, shift: Vec3) -> impl Fn(Vec3) -> Vec3 {
     let axis = Vec3::new(0.3, -0.8, 0.52).normalized().unwrap();
@@ -199,18 +251,25 @@ fn unit_warnings_of(mesh: &TriMesh, units: Units) -> Vec<String> {
     trimetric::face::detect::unit_warnings(mesh, units)
 }
 
-/// A model that is no face gets an error from the scale search, not landmarks with a warning
-/// (the bunny's best scale spread its landmark distances by 26% around adult proportions).
+/// A model that is no face gets an error from the scale search, not landmarks with a warning.
+/// Neither the bunny nor the armadillo measures seven of the nine proportions at any scale
+/// (the armadillo has no eye fissures); before that rule the armadillo's six fitted at 18%
+/// spread once the alae were taken on the ala's convex side wall.
 #[test]
 fn the_scale_search_refuses_what_is_not_a_face() {
     let Some(data) = shared_data() else { return };
-    let bunny = io::read(data.join("general/bunny-manifold.obj")).unwrap();
     let options = DetectOptions {
         units: Units::Mm,
         find_scale: true,
     };
-    let error = detect_landmarks(&bunny, &options).unwrap_err().to_string();
-    assert!(error.contains("does not look like a face"), "{error}");
+    for model in ["general/bunny-manifold.obj", "general/armadillo.obj"] {
+        let mesh = io::read(data.join(model)).unwrap();
+        let error = detect_landmarks(&mesh, &options).unwrap_err().to_string();
+        assert!(
+            error.contains("does not look like a face"),
+            "{model}: {error}"
+        );
+    }
 }
 
 /// A model at head size that is no face gets landmarks only with a warning: the bunny, scaled to

@@ -22,9 +22,11 @@
 //!   `en` the most concave point (least mean curvature) of the inner eye region 8–26 mm from
 //!   the midline and 16 mm below to 2 mm above `n`; `ex` the most concave point of the eye
 //!   fissure region 18–40 mm lateral to `en`, 6 mm below to 7 mm above it; `al` the most
-//!   lateral point of the nasal ala's side wall (normal facing sideways) 6–30 mm from the
-//!   midline (scaled down on faces narrower than the adult mean biocular width), between
-//!   `sn` and 15 mm above; `sbal` the most concave point (least minimal curvature) of the
+//!   forward point within 0.5 mm of the most lateral one of the nasal ala's convex side wall
+//!   (normal facing sideways, mean curvature > 0) 6–30 mm from the midline (scaled down on
+//!   faces narrower than the adult mean biocular width), between `sn` and 15 mm above —
+//!   without the convexity the most lateral sideways-facing point lay in the concave alar
+//!   crease behind the ala on the stfaces scans (al 3.5–5.2 mm off, now 0.3–2.3); `sbal` the most concave point (least minimal curvature) of the
 //!   alar base between the midline side of `al` and `sn`; `ch` the lateral end of the mouth
 //!   opening when the mouth is open, else the end of the lip line: traced outward from `sto`
 //!   section by section (x = const, 0.5 mm apart) along its most concave points (least
@@ -89,6 +91,11 @@ const LIP_LINE_SLOPE: f64 = 1.0;
 /// Curvature ball radius, mm.
 const CURVATURE_RADIUS: f64 = 3.0;
 
+/// `al` is the most forward point of the ala's convex side wall within this distance (mm) of
+/// its most lateral point: the wall is nearly parallel to the mid-sagittal plane there, so
+/// the most lateral vertex alone wanders along it with the mesh's noise.
+const ALAR_REACH_BAND: f64 = 0.5;
+
 /// Options of [`detect_landmarks`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct DetectOptions {
@@ -121,7 +128,7 @@ pub struct FaceAnalysis {
 ///
 /// Fails when the mesh has no faces or nothing like a nose tip stands out, and with
 /// [`DetectOptions::find_scale`] when no scale gives landmarks in a face's proportions. Without
-/// it, a detection that leaves fewer than six of the nine Farkas proportions of
+/// it, a detection that leaves fewer than seven of the nine Farkas proportions of
 /// [`super::scale`] measurable (no eyes or mouth found) carries a warning.
 pub fn detect_landmarks(mesh: &TriMesh, options: &DetectOptions) -> Result<FaceAnalysis> {
     if !options.find_scale {
@@ -596,6 +603,9 @@ impl Face {
         }))
     }
 
+    /// `al` on one side: the most lateral point of the ala's side wall (facing sideways and
+    /// convex: the concave alar crease behind it flares out farther on some noses), then the
+    /// most forward one within [`ALAR_REACH_BAND`] of it.
     fn alare(&self, sn: Vec3, sign: f64, width: f64) -> Option<usize> {
         let wall = self
             .window(|p| {
@@ -605,13 +615,14 @@ impl Face {
                     && p.z > sn.z - 20.0
             })
             .filter(|&v| self.normals[v].x * sign > 0.7)
+            .filter(|&v| self.curvature[v].is_some_and(|c| c.mean() > 0.0))
             .collect::<Vec<usize>>();
         let reach = wall
             .iter()
             .map(|&v| self.local[v].x * sign)
             .fold(f64::NEG_INFINITY, f64::max);
         wall.into_iter()
-            .filter(|&v| self.local[v].x * sign >= reach - 1.0)
+            .filter(|&v| self.local[v].x * sign >= reach - ALAR_REACH_BAND)
             .max_by(|&a, &b| self.local[a].z.total_cmp(&self.local[b].z))
     }
 

@@ -38,15 +38,20 @@ const NORMS: [(&str, &str, f64); 9] = [
     ("en_l", "ex_l", 31.0),
 ];
 
-/// Fewest pairs a detection must measure to be judged.
-const MIN_PAIRS: usize = 6;
+/// Fewest pairs a detection must measure to be judged. Seven of the nine: a detection without
+/// the exocanthia (three pairs) is not judged. The armadillo measures six at its best scale
+/// (no eye fissures), and with the alae taken on the ala's convex side wall those six fitted
+/// at 18% spread; every shared face measures at least seven (the range map seven, the others
+/// all nine).
+const MIN_PAIRS: usize = 7;
 
 /// Largest spread of the best scale's log ratios for the scan to count as a face. Measured
-/// with the scale search: the shared faces and statues 0.09–0.20 (facefuns 0.10 and 0.14,
-/// stfaces 0.17 and 0.13, the range map 0.09, nefertiti 0.13, laurana 0.12, igea 0.11,
-/// demosthenes 0.20 — 0.16 before the lip-line cheilion; its beard hides the mouth); things
-/// that are not faces 0.26 (a bunny), 0.34 (the Stanford bunny), 0.37 (the armadillo).
-/// Landmarks that spread wider are on no face's features.
+/// with the scale search: the shared faces and statues 0.10–0.21 (facefuns 0.10 and 0.14,
+/// stfaces 0.17 and 0.12, the range map 0.10, nefertiti 0.13, laurana 0.12, igea 0.12,
+/// demosthenes 0.21; its beard hides the mouth). Things that are not faces (a bunny, the
+/// Stanford bunny, the armadillo, spot the cow) measure fewer than [`MIN_PAIRS`] at every
+/// scale; before that rule they spread by 0.26, 0.34 and 0.37 (the armadillo 0.18 with the
+/// convex-wall alae). Landmarks that spread wider are on no face's features.
 const MAX_SPREAD: f64 = 0.22;
 
 /// Range of life-size bounding-box diagonals the ladder covers (a face mask to a bust), mm.
@@ -108,10 +113,12 @@ pub fn life_size_factor(mesh: &TriMesh, units: Units) -> Result<LifeSize> {
         .into_iter()
         .min_by(|a, b| a.fit.badness().total_cmp(&b.fit.badness()))
         .ok_or_else(|| {
-            Error::InvalidInput(
-                "face: at no scale between a face mask and a bust do the landmarks fit a face"
-                    .into(),
-            )
+            Error::InvalidInput(format!(
+                "face: this does not look like a face: at no scale between a face mask and a \
+                 bust are the landmarks found enough to measure {MIN_PAIRS} of the {} face \
+                 proportions",
+                NORMS.len()
+            ))
         })?;
     // One correction by the size the landmarks imply, kept if it fits at least as well.
     let corrected = best.factor * (-best.fit.mean_log).exp();
