@@ -97,7 +97,7 @@ fn second_reference(stem: &str) -> LandmarkSet {
 }
 
 /// Against two independent manual annotations (`tests/data/landmarks/second/`): measured 2.41
-/// mm to the first, 2.29 to the second and 2.00 to their midpoint over the 72 landmarks,
+/// mm to the first, 2.30 to the second and 2.00 to their midpoint over the 72 landmarks,
 /// while the two annotations differ by 2.64 mm. The detector must stay closer to each
 /// annotator than they are to each other, and near their midpoint.
 #[test]
@@ -297,7 +297,7 @@ fn a_head_sized_model_without_eyes_is_flagged() {
 
 /// igea is a marble head at 0.38 of life size: at its stated units the landmark windows do
 /// not fit it (mean error 47 mm of the statue), with the life-size search they do. Measured:
-/// factor 2.66 (a face 0.3755 times life size), mean error 1.94 mm of the statue over the 18
+/// factor 2.71 (a face 0.3687 times life size), mean error 1.59 mm of the statue over the 18
 /// landmarks, nose tip 0.6 mm.
 #[test]
 fn a_statue_not_at_life_size_is_found_with_the_scale_search() {
@@ -315,6 +315,35 @@ fn a_statue_not_at_life_size_is_found_with_the_scale_search() {
     assert!(mean < 3.0, "mean error {mean:.2} mm");
     let prn = errors.iter().find(|e| e.0 == "prn").unwrap().1;
     assert!(prn < 1.5, "prn off by {prn:.1} mm");
+}
+
+/// The mouth corners of igea (closed mouth: the end of the lip line) at scale factors around the
+/// one the search finds. Measured: `ch_r` 0.9–1.1 and `ch_l` 1.2–3.1 mm of the statue at
+/// 0.368–0.371 times life size; 0.3–4.9 and 1.1–3.2 mm while the line's sections kept one
+/// point per 0.5 mm of height.
+#[test]
+fn the_mouth_corners_of_a_statue_do_not_hang_on_the_scale_factor() {
+    let Some(mesh) = face("igea.ply") else { return };
+    let reference = reference("igea");
+    for times_life_size in [0.3687, 0.371] {
+        // igea is in metres: to life-size millimetres.
+        let k = 1000.0 / times_life_size;
+        let life_size = TriMesh::new(
+            mesh.positions().iter().map(|&p| p * k).collect(),
+            mesh.faces().to_vec(),
+        )
+        .unwrap();
+        let found = detect(&life_size, Units::Mm).landmarks;
+        for corner in ["ch_r", "ch_l"] {
+            let f = found.position(corner).unwrap();
+            let r = reference.position(corner).unwrap() * k;
+            let error = f.distance(r) * times_life_size;
+            assert!(
+                error < 3.5,
+                "{corner} at {times_life_size}: {error:.1} mm of the statue"
+            );
+        }
+    }
 }
 
 /// Landmarks given by the user are snapped onto the surface, but one that lies far from it

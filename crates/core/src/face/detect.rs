@@ -26,18 +26,20 @@
 //!   (normal facing sideways, mean curvature > 0) 6–30 mm from the midline (scaled down on
 //!   faces narrower than the adult mean biocular width), between `sn` and 15 mm above —
 //!   without the convexity the most lateral sideways-facing point lay in the concave alar
-//!   crease behind the ala on the stfaces scans (al 3.5–5.2 mm off, now 0.3–2.3); `sbal` the most concave point (least minimal curvature) of the
-//!   alar base between the midline side of `al` and `sn`; `ch` the lateral end of the mouth
+//!   crease behind the ala on the stfaces scans (al 3.5–5.2 mm off, now 0.3–2.3); `sbal` the
+//!   most concave point (least minimal curvature) of the alar base between the midline side of `al` and `sn`; `ch` the lateral end of the mouth
 //!   opening when the mouth is open, else the end of the lip line: traced outward from `sto`
-//!   section by section (x = const, 0.5 mm apart) along its most concave points (least
-//!   minimal curvature k2, at most 0.5 mm up or down per step), `ch` is its last point before
+//!   section by section (x = const, 0.5 mm apart, front-most points per 0.1 mm of height)
+//!   along its most concave points (least minimal curvature k2, at most 0.5 mm up or down
+//!   per step), `ch` is its last point before
 //!   the concavity falls below a fifth of its median 5–15 mm from `sto`; on meshes too coarse
 //!   to trace the line (no crease of radius < 5 mm there), the lateral-most point whose
 //!   maximal principal curvature k1 is at most half the window's minimum (the paper's minimum
 //!   of k1). The paper's criterion alone found every mouth corner medial to its reference
 //!   (facefuns_f26 3.0/5.4 mm off, m46 1.3/5.6, igea 4.9/1.4); the lip line: 1.4/2.8,
-//!   0.9/2.5, 1.1/1.1 (on the open-mouthed stfaces, where the opening is used, it would give
-//!   2.5/0.7 and 1.5/1.4 against 1.1/1.3 and 0.4/1.2). `en`, `ex` and `sbal` are chosen as a pair: the least
+//!   0.4/2.7, 0.9/1.2 (igea at scale factors 0.368–0.371: 0.9–1.1/1.2–3.1; on the open-mouthed
+//!   stfaces, where the opening is used, it gave 2.5/0.7 and 1.5/1.4 against 1.1/1.3 and
+//!   0.4/1.2, measured with 0.5 mm bins). `en`, `ex` and `sbal` are chosen as a pair: the least
 //!   summed curvature plus 0.001 per mm² of asymmetry between the two. Measured on the real
 //!   scans: the pairing moved the right exocanthion of stfaces_neutral from 7.7 to 1.8 mm and
 //!   left the other faces' landmarks as they were; the exocanthion window (it reached 12 mm
@@ -88,6 +90,13 @@ const MIN_LIP_CREASE: f64 = 0.2;
 /// Most vertical step of the lip line per horizontal step: it curves, but does not jump
 /// to the lips' other creases.
 const LIP_LINE_SLOPE: f64 = 1.0;
+
+/// Height bins (mm) of the sections the lip line is traced in: each keeps its front-most
+/// crossing, and the line is a crease, so a coarser bin that also holds a point of the lip
+/// beside it keeps that point instead. With the profile's 0.5 mm bins the trace depended on
+/// where the bins fell: on igea, scale factors 0.368–0.371 put `ch_r` 0.3–4.9 mm off, with
+/// 0.1 mm bins 0.9–1.1 mm.
+const LIP_SECTION_BIN: f64 = 0.1;
 /// Curvature ball radius, mm.
 const CURVATURE_RADIUS: f64 = 3.0;
 
@@ -370,7 +379,7 @@ impl Face {
             .filter(|&e| conn.is_boundary_edge(e))
             .map(|e| edges[e as usize])
             .collect();
-        let profile = front_section(&edges, &local, 0.0)
+        let profile = front_section(&edges, &local, 0.0, PROFILE_STEP)
             .into_iter()
             .map(|c| c.map(|c| c.point))
             .collect();
@@ -696,7 +705,7 @@ impl Face {
     }
 
     /// The closure line of the lips traced outward from `sto` on one side: in each section
-    /// x = const (0.5 mm apart), of the front-most surface points within
+    /// x = const (0.5 mm apart), of the front-most surface points (per 0.1 mm of height) within
     /// [`LIP_LINE_SLOPE`] × 0.5 mm (vertically) of the previous one, the most concave across
     /// the line (least minimal principal curvature k2, interpolated along the edge the section
     /// crosses). Ends where the surface does (no such point for more than 3 mm) or 45 mm out.
@@ -728,7 +737,7 @@ impl Face {
         let (mut y, mut gap) = (sto.y, 0.0);
         let mut offset = PROFILE_STEP;
         while offset <= 45.0 && gap <= 3.0 {
-            let best = front_section(&edges, &self.local, sto.x + sign * offset)
+            let best = front_section(&edges, &self.local, sto.x + sign * offset, LIP_SECTION_BIN)
                 .into_iter()
                 .flatten()
                 .filter(|c| (c.point.y - y).abs() <= LIP_LINE_SLOPE * PROFILE_STEP)
@@ -796,9 +805,14 @@ struct LinePoint {
 }
 
 /// The front-most intersection of the surface (its `edges`) with the plane x = `x` in each
-/// 0.5 mm bin of y over [`PROFILE_RANGE`].
-fn front_section(edges: &[[u32; 2]], local: &[Vec3], x: f64) -> Vec<Option<SectionCrossing>> {
-    let bins = ((PROFILE_RANGE.1 - PROFILE_RANGE.0) / PROFILE_STEP) as usize;
+/// `bin` (mm) of y over [`PROFILE_RANGE`].
+fn front_section(
+    edges: &[[u32; 2]],
+    local: &[Vec3],
+    x: f64,
+    bin: f64,
+) -> Vec<Option<SectionCrossing>> {
+    let bins = ((PROFILE_RANGE.1 - PROFILE_RANGE.0) / bin) as usize;
     let mut section: Vec<Option<SectionCrossing>> = vec![None; bins];
     for &edge in edges {
         let (p, q) = (local[edge[0] as usize], local[edge[1] as usize]);
@@ -807,7 +821,7 @@ fn front_section(edges: &[[u32; 2]], local: &[Vec3], x: f64) -> Vec<Option<Secti
         }
         let t = (p.x - x) / (p.x - q.x);
         let point = p.lerp(q, t);
-        let k = ((point.y - PROFILE_RANGE.0) / PROFILE_STEP).floor();
+        let k = ((point.y - PROFILE_RANGE.0) / bin).floor();
         if k < 0.0 || k as usize >= bins || point.z < -90.0 {
             continue;
         }
