@@ -175,12 +175,51 @@ impl SurfaceIndex {
             .filter(|hit| hit.distance <= max_distance)
     }
 
+    /// The point of the surface nearest to `p` on the side of `toward`: among the faces'
+    /// points closest to `p`, those `x` with `(x − p)·(toward − p) > 0`. For a point in a hole
+    /// of the surface (the stomion of an open mouth) it picks the rim facing `toward` (the
+    /// upper lip for a point above), where [`closest_point`](Self::closest_point) takes
+    /// whichever rim is nearer. `None` when no face's closest point lies on that side.
+    ///
+    /// # Example
+    /// ```
+    /// use trimetric::{shapes, spatial::SurfaceIndex, Vec3};
+    /// let mesh = shapes::icosphere(1.0, 3);
+    /// let index = SurfaceIndex::new(&mesh);
+    /// // From the centre, towards +z: a point near the north pole.
+    /// let hit = index.closest_point_toward(&mesh, Vec3::ZERO, Vec3::new(0.0, 0.0, 5.0)).unwrap();
+    /// assert!(hit.point.z > 0.0);
+    /// let hit = index.closest_point_toward(&mesh, Vec3::ZERO, Vec3::new(0.0, 0.0, -5.0)).unwrap();
+    /// assert!(hit.point.z < 0.0);
+    /// ```
+    pub fn closest_point_toward(
+        &self,
+        mesh: &TriMesh,
+        p: Vec3,
+        toward: Vec3,
+    ) -> Option<ClosestPoint> {
+        let direction = toward - p;
+        self.closest_point_where(mesh, p, f64::INFINITY, |x| (x - p).dot(direction) > 0.0)
+    }
+
     /// The closest point among faces closer than `sqrt(bound_squared)`.
     fn closest_point_below(
         &self,
         mesh: &TriMesh,
         p: Vec3,
         bound_squared: f64,
+    ) -> Option<ClosestPoint> {
+        self.closest_point_where(mesh, p, bound_squared, |_| true)
+    }
+
+    /// The closest point among the faces' closest points that are closer than
+    /// `sqrt(bound_squared)` and `keep`.
+    fn closest_point_where(
+        &self,
+        mesh: &TriMesh,
+        p: Vec3,
+        bound_squared: f64,
+        keep: impl Fn(Vec3) -> bool,
     ) -> Option<ClosestPoint> {
         if !p.is_finite() {
             return None;
@@ -194,8 +233,15 @@ impl SurfaceIndex {
                 let corners = self.corners[slot];
                 let bary = closest_on_triangle(p, corners);
                 let point = corners[0] * bary[0] + corners[1] * bary[1] + corners[2] * bary[2];
-                ((point - p).norm_squared(), (bary, point))
+                // A point left out counts as infinitely far: never nearer than its box.
+                let d2 = if keep(point) {
+                    (point - p).norm_squared()
+                } else {
+                    f64::INFINITY
+                };
+                (d2, (bary, point))
             })
+            .filter(|(d2, _, _)| d2.is_finite())
             .map(|(d2, slot, (bary, point))| ClosestPoint {
                 face: self.faces.items[slot],
                 bary,

@@ -20,6 +20,24 @@ pub enum SurfacePoint {
 }
 
 impl SurfacePoint {
+    /// Whether the point lies on the mesh's boundary (a boundary vertex or edge).
+    ///
+    /// # Example
+    /// ```
+    /// use trimetric::{shapes, SurfacePoint};
+    /// let grid = shapes::plane_grid(3, 3, 1.0, 1.0);
+    /// assert!(SurfacePoint::Vertex(0).on_boundary(&grid));
+    /// assert!(!SurfacePoint::Face { face: 0, bary: [0.2, 0.3, 0.5] }.on_boundary(&grid));
+    /// ```
+    pub fn on_boundary(&self, mesh: &TriMesh) -> bool {
+        let conn = mesh.connectivity();
+        match *self {
+            SurfacePoint::Vertex(v) => conn.is_boundary_vertex(v),
+            SurfacePoint::Edge { edge, .. } => conn.is_boundary_edge(edge),
+            SurfacePoint::Face { .. } => false,
+        }
+    }
+
     /// The point's position in space.
     pub fn position(&self, mesh: &TriMesh) -> Vec3 {
         match *self {

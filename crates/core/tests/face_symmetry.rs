@@ -271,6 +271,50 @@ fn a_landmark_inside_a_face_is_measured_from_that_point() {
     }
 }
 
+/// A landmark over a hole (the stomion of an open mouth, between the lips) is measured from the
+/// rim facing the other landmark, not from the nearer rim: then the other side's distances ran
+/// round the end of the hole (82 mm for the 26 mm upper lip height of the smiling stfaces scan).
+/// Snapping a landmark file leaves such a landmark where it is.
+#[test]
+fn a_landmark_over_a_hole_is_measured_from_the_rim_facing_the_other_landmark() {
+    let grid = trimetric::shapes::plane_grid(40, 40, 40.0, 40.0);
+    // A slot 16 mm wide and 4 mm high, from y = -3 to 1: the upper rim is the nearer one to
+    // the landmark at the origin.
+    let in_slot = |f: &[u32; 3]| {
+        let c = f.iter().fold(Vec3::ZERO, |a, &v| a + grid.position(v)) * (1.0 / 3.0);
+        c.x.abs() < 8.0 && (-3.0..1.0).contains(&c.y)
+    };
+    let faces: Vec<[u32; 3]> = grid
+        .faces()
+        .iter()
+        .copied()
+        .filter(|f| !in_slot(f))
+        .collect();
+    let mesh = TriMesh::new(grid.positions().to_vec(), faces).unwrap();
+    let index = SurfaceIndex::new(&mesh);
+    let mut set = LandmarkSet::default();
+    for (name, y) in [("up", 10.0), ("mid", 0.0), ("down", -10.0)] {
+        let l = Landmark {
+            position: Vec3::new(0.0, y, 0.0),
+            vertex: 0,
+            confidence: 1.0,
+        };
+        set.landmarks.insert(name.into(), l);
+    }
+    set.snap(&mesh, &index).unwrap();
+    assert_eq!(set.position("mid"), Some(Vec3::ZERO));
+    let pairs = [
+        Pair::new("upper", "up", "mid"),
+        Pair::new("lower", "mid", "down"),
+    ];
+    let m = measure::measure(&mesh, &index, &set, &pairs, &Method::Exact).unwrap();
+    for (x, rim) in m.iter().zip([1.0, 3.0]) {
+        let expected = 10.0 - rim;
+        assert!((x.geodesic.unwrap() - expected).abs() < 1e-9, "{x:?}");
+        assert!((x.euclidean.unwrap() - expected).abs() < 1e-9, "{x:?}");
+    }
+}
+
 #[test]
 fn landmarks_on_different_pieces_are_unreachable() {
     let a = trimetric::shapes::plane_grid(4, 4, 1.0, 1.0);

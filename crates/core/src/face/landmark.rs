@@ -11,10 +11,11 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use crate::error::{Error, ParseError, Result};
+use crate::face::measure::SNAP_TOLERANCE;
 use crate::face::plane::Plane;
 use crate::math::Vec3;
 use crate::mesh::TriMesh;
-use crate::spatial::SurfaceIndex;
+use crate::spatial::{ClosestPoint, SurfaceIndex};
 
 /// Length unit of a scan.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -131,8 +132,9 @@ impl LandmarkSet {
         self.get(name).map(|l| l.position)
     }
 
-    /// Moves every landmark onto the closest point of `mesh` and sets its nearest vertex.
-    /// Fails, naming the landmark, when a position is not finite, the mesh has no faces, or
+    /// Moves every landmark onto the closest point of `mesh` and sets its nearest vertex; one
+    /// over a hole of the surface (the stomion of an open mouth) stays where it is, as
+    /// [`crate::face::measure`] measures it from the rim facing the other landmark. Fails, naming the landmark, when a position is not finite, the mesh has no faces, or
     /// a landmark lies farther than [`MAX_SNAP_MM`] from the surface (on a life-size face):
     /// then the file belongs to another scan, or to other units, and its distances would be
     /// nonsense.
@@ -153,7 +155,9 @@ impl LandmarkSet {
                     self.units.name()
                 )));
             }
-            l.position = hit.point;
+            if !over_hole(mesh, &hit) {
+                l.position = hit.point;
+            }
             l.vertex = index
                 .nearest_vertex(mesh, hit.point)
                 .expect("a mesh with an indexed face has an indexed vertex");
@@ -206,4 +210,16 @@ impl LandmarkSet {
             other => other,
         })
     }
+}
+
+/// A position farther than this (relative to the mesh's bounding-box diagonal) from its
+/// closest surface point is off the surface.
+const OFF_SURFACE_REL: f64 = 1e-9;
+
+/// Whether the position whose closest surface point is `hit` lies over a hole of the surface:
+/// off the surface, with its closest point on the rim.
+pub(crate) fn over_hole(mesh: &TriMesh, hit: &ClosestPoint) -> bool {
+    let scale = mesh.bounding_box().map_or(1.0, |b| b.diagonal());
+    hit.distance > OFF_SURFACE_REL * scale
+        && hit.surface_point(mesh, SNAP_TOLERANCE).on_boundary(mesh)
 }

@@ -5,7 +5,8 @@
 //! A [`Pair`] names two landmarks. For each pair [`measure`] reports
 //! - `geodesic`: the surface distance by any [`Method`] (exact by default in the CLI), from the
 //!   landmark's exact surface point (a landmark inside a face is used as that point, not as its
-//!   nearest vertex);
+//!   nearest vertex; one over a hole, like the stomion of an open mouth, from the rim facing
+//!   the other landmark: [`landmark_point`]);
 //! - `path` and `path_length`: the shortest path found and the length of its polyline (equal
 //!   to `geodesic` for the exact method up to rounding; a graph method's path is its own
 //!   estimate);
@@ -67,7 +68,7 @@ use std::collections::BTreeMap;
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
-use crate::face::landmark::LandmarkSet;
+use crate::face::landmark::{over_hole, LandmarkSet};
 use crate::geodesic::{self, Method};
 use crate::math::Vec3;
 use crate::mesh::{Part, TriMesh};
@@ -257,29 +258,43 @@ pub struct Measurement {
     pub path: Vec<Vec3>,
 }
 
-/// The landmarks of `set` as exact surface points of `mesh`: each position's closest surface
-/// point, simplified to an edge or vertex point within [`SNAP_TOLERANCE`].
-pub fn surface_points(
+/// Where landmark `name` of `set` is measured from towards the landmark `partner`: its closest
+/// surface point, simplified to an edge or vertex point within [`SNAP_TOLERANCE`]. A landmark
+/// over a hole of the surface (its closest point is on the rim, away from it: the stomion of
+/// an open mouth lies between the lips) is measured from the surface point nearest to it on
+/// the side facing `partner` — the upper lip towards `sn`, the lower one towards `li` or `gn`;
+/// from the nearer lip alone, the other lip's distances ran round the mouth corner (the
+/// upper lip height of the smiling stfaces scan was 82 mm, its straight line 26 mm).
+pub fn landmark_point(
     mesh: &TriMesh,
     index: &SurfaceIndex,
     set: &LandmarkSet,
-) -> Result<BTreeMap<String, SurfacePoint>> {
-    set.landmarks
-        .iter()
-        .map(|(name, l)| {
-            let hit = index.closest_point(mesh, l.position).ok_or_else(|| {
-                Error::InvalidInput(format!(
-                    "landmark {name}: position {:?} cannot be put on the surface",
-                    l.position.to_array()
-                ))
-            })?;
-            Ok((name.clone(), hit.surface_point(mesh, SNAP_TOLERANCE)))
-        })
-        .collect()
+    name: &str,
+    partner: &str,
+) -> Result<SurfacePoint> {
+    let (Some(p), Some(q)) = (set.position(name), set.position(partner)) else {
+        return Err(Error::InvalidInput(format!(
+            "landmark {name} or {partner} is missing"
+        )));
+    };
+    let unplaced = || {
+        Error::InvalidInput(format!(
+            "landmark {name}: position {:?} cannot be put on the surface",
+            p.to_array()
+        ))
+    };
+    let hit = index.closest_point(mesh, p).ok_or_else(unplaced)?;
+    if !over_hole(mesh, &hit) {
+        return Ok(hit.surface_point(mesh, SNAP_TOLERANCE));
+    }
+    let facing = index
+        .closest_point_toward(mesh, p, q)
+        .ok_or_else(unplaced)?;
+    Ok(facing.surface_point(mesh, SNAP_TOLERANCE))
 }
 
 /// Measures `pairs` between the landmarks of `set` on `mesh` with `method` (see the module
-/// documentation). One geodesic computation per distinct first landmark.
+/// documentation). One geodesic computation per distinct first point.
 pub fn measure(
     mesh: &TriMesh,
     index: &SurfaceIndex,
@@ -287,61 +302,69 @@ pub fn measure(
     pairs: &[Pair],
     method: &Method,
 ) -> Result<Vec<Measurement>> {
-    let points = surface_points(mesh, index, set)?;
-    let mut out: Vec<Measurement> = pairs
-        .iter()
-        .map(|p| {
-            let missing: Vec<String> = [&p.from, &p.to]
-                .into_iter()
-                .filter(|n| !points.contains_key(*n))
-                .cloned()
-                .collect();
-            Measurement {
-                pair: p.name.clone(),
-                from: p.from.clone(),
-                to: p.to.clone(),
-                status: if missing.is_empty() {
-                    Status::Ok
-                } else {
-                    Status::Missing
-                },
-                missing,
-                geodesic: None,
-                euclidean: None,
-                path_length: None,
-                path: Vec::new(),
+    let mut ends: Vec<Option<(SurfacePoint, SurfacePoint)>> = Vec::with_capacity(pairs.len());
+    let mut out: Vec<Measurement> = Vec::with_capacity(pairs.len());
+    for p in pairs {
+        let missing: Vec<String> = [&p.from, &p.to]
+            .into_iter()
+            .filter(|n| set.get(n).is_none())
+            .cloned()
+            .collect();
+        ends.push(if missing.is_empty() {
+            Some((
+                landmark_point(mesh, index, set, &p.from, &p.to)?,
+                landmark_point(mesh, index, set, &p.to, &p.from)?,
+            ))
+        } else {
+            None
+        });
+        out.push(Measurement {
+            pair: p.name.clone(),
+            from: p.from.clone(),
+            to: p.to.clone(),
+            status: if missing.is_empty() {
+                Status::Ok
+            } else {
+                Status::Missing
+            },
+            missing,
+            geodesic: None,
+            euclidean: None,
+            path_length: None,
+            path: Vec::new(),
+        });
+    }
+    // Pairs grouped by their first point, each group with its distinct targets.
+    let mut groups: Vec<(SurfacePoint, Vec<SurfacePoint>, Vec<usize>)> = Vec::new();
+    for (i, end) in ends.iter().enumerate() {
+        let Some((from, to)) = *end else { continue };
+        let g = match groups.iter().position(|g| g.0 == from) {
+            Some(g) => g,
+            None => {
+                groups.push((from, Vec::new(), Vec::new()));
+                groups.len() - 1
             }
-        })
-        .collect();
-    let mut by_source: BTreeMap<&str, Vec<usize>> = BTreeMap::new();
-    for (i, m) in out.iter().enumerate() {
-        if m.status == Status::Ok {
-            by_source.entry(pairs[i].from.as_str()).or_default().push(i);
+        };
+        if !groups[g].1.contains(&to) {
+            groups[g].1.push(to);
         }
+        groups[g].2.push(i);
     }
     // The sources are independent: solve them in parallel, then fill in the pairs.
-    let groups: Vec<(&str, Vec<usize>)> = by_source.into_iter().collect();
     let solved = groups
         .par_iter()
-        .map(|(source, members)| {
-            let s = points[*source];
-            let mut target_names: Vec<&str> =
-                members.iter().map(|&i| pairs[i].to.as_str()).collect();
-            target_names.sort_unstable();
-            target_names.dedup();
-            let targets: Vec<SurfacePoint> = target_names.iter().map(|n| points[*n]).collect();
-            let g = geodesic::solve(mesh, method, &[s], &targets)?;
-            Ok((s, target_names, targets, g))
-        })
+        .map(|(source, targets, _)| geodesic::solve(mesh, method, &[*source], targets))
         .collect::<Result<Vec<_>>>()?;
-    for ((_, members), (s, target_names, targets, g)) in groups.iter().zip(solved) {
+    for ((source, targets, members), g) in groups.iter().zip(solved) {
         for &i in members {
-            let k = target_names
-                .binary_search(&pairs[i].to.as_str())
+            let to = ends[i].expect("grouped pairs have ends").1;
+            let k = targets
+                .iter()
+                .position(|t| *t == to)
                 .expect("every target is listed");
             let m = &mut out[i];
-            let a = s.position(mesh);
-            let b = targets[k].position(mesh);
+            let a = source.position(mesh);
+            let b = to.position(mesh);
             m.euclidean = Some(a.distance(b));
             match (g.target_distances[k], &g.paths[k]) {
                 (Some(d), path) => {
