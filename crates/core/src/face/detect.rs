@@ -27,11 +27,11 @@
 //!   faces narrower than the adult mean biocular width), between `sn` and 15 mm above —
 //!   without the convexity the most lateral sideways-facing point lay in the concave alar
 //!   crease behind the ala on the stfaces scans (al 3.5–5.2 mm off, now 0.3–2.3); `sbal` the
-//!   most concave point (least minimal curvature) of the alar base between the midline side of `al` and `sn`; `ch` the lateral end of the mouth
-//!   opening when the mouth is open, else the end of the lip line: traced outward from `sto`
-//!   section by section (x = const, 0.5 mm apart, front-most points per 0.1 mm of height)
-//!   along its most concave points (least minimal curvature k2, at most 0.5 mm up or down
-//!   per step), `ch` is its last point before
+//!   most concave point (least minimal curvature) of the alar base between the midline side
+//!   of `al` and `sn`; `ch` the lateral end of the mouth opening when the mouth is open, else
+//!   the end of the lip line: traced outward from `sto` section by section (x = const, 0.5 mm
+//!   apart, front-most points per 0.1 mm of height) along its most concave points (least
+//!   minimal curvature k2, at most 0.5 mm up or down per step), `ch` is its last point before
 //!   the concavity falls below a fifth of its median 5–15 mm from `sto`; on meshes too coarse
 //!   to trace the line (no crease of radius < 5 mm there), the lateral-most point whose
 //!   maximal principal curvature k1 is at most half the window's minimum (the paper's minimum
@@ -97,6 +97,7 @@ const LIP_LINE_SLOPE: f64 = 1.0;
 /// where the bins fell: on igea, scale factors 0.368–0.371 put `ch_r` 0.3–4.9 mm off, with
 /// 0.1 mm bins 0.9–1.1 mm.
 const LIP_SECTION_BIN: f64 = 0.1;
+
 /// Curvature ball radius, mm.
 const CURVATURE_RADIUS: f64 = 3.0;
 

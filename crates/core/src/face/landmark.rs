@@ -134,8 +134,9 @@ impl LandmarkSet {
 
     /// Moves every landmark onto the closest point of `mesh` and sets its nearest vertex; one
     /// over a hole of the surface (the stomion of an open mouth) stays where it is, as
-    /// [`crate::face::measure`] measures it from the rim facing the other landmark. Fails, naming the landmark, when a position is not finite, the mesh has no faces, or
-    /// a landmark lies farther than [`MAX_SNAP_MM`] from the surface (on a life-size face):
+    /// [`crate::face::measure`] measures it from the rim facing the other landmark. Fails,
+    /// naming the landmark, when a position is not finite, the mesh has no faces, or a
+    /// landmark lies farther than [`MAX_SNAP_MM`] from the surface (on a life-size face):
     /// then the file belongs to another scan, or to other units, and its distances would be
     /// nonsense.
     pub fn snap(&mut self, mesh: &TriMesh, index: &SurfaceIndex) -> Result<()> {
