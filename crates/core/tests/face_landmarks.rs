@@ -9,8 +9,14 @@ use trimetric::{io, TriMesh, Vec3};
 use crate::common::shared_data;
 
 fn reference(stem: &str) -> LandmarkSet {
+    annotation("", stem)
+}
+
+/// An annotation of `stem` from `tests/data/landmarks/<folder>` (the first one at the top).
+fn annotation(folder: &str, stem: &str) -> LandmarkSet {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data/landmarks")
+        .join(folder)
         .join(format!("{stem}.json"));
     LandmarkSet::load(&path).unwrap()
 }
@@ -89,13 +95,6 @@ fn landmarks_of_the_real_faces_are_near_the_manual_references() {
     }
 }
 
-fn second_reference(stem: &str) -> LandmarkSet {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data/landmarks/second")
-        .join(format!("{stem}.json"));
-    LandmarkSet::load(&path).unwrap()
-}
-
 /// Against two independent manual annotations (`tests/data/landmarks/second/`): measured 2.41
 /// mm to the first, 2.30 to the second and 2.00 to their midpoint over the 72 landmarks,
 /// while the two annotations differ by 2.64 mm. The detector must stay closer to each
@@ -114,7 +113,7 @@ fn landmarks_are_as_close_to_each_annotator_as_the_annotators_are_to_each_other(
             return;
         };
         let found = detect(&mesh, Units::Mm).landmarks;
-        let (first, second) = (reference(stem), second_reference(stem));
+        let (first, second) = (reference(stem), annotation("second", stem));
         for (name, a) in &first.landmarks {
             let b = second.position(name).unwrap();
             let f = found.position(name).unwrap();

@@ -220,7 +220,7 @@ const OFF_SURFACE_REL: f64 = 1e-9;
 /// Whether the position whose closest surface point is `hit` lies over a hole of the surface:
 /// off the surface, with its closest point on the rim.
 pub(crate) fn over_hole(mesh: &TriMesh, hit: &ClosestPoint) -> bool {
-    let scale = mesh.bounding_box().map_or(1.0, |b| b.diagonal());
-    hit.distance > OFF_SURFACE_REL * scale
-        && hit.surface_point(mesh, SNAP_TOLERANCE).on_boundary(mesh)
+    // The rim test first: it is cheap, and few points are near the rim.
+    hit.surface_point(mesh, SNAP_TOLERANCE).on_boundary(mesh)
+        && hit.distance > OFF_SURFACE_REL * mesh.bounding_box().map_or(1.0, |b| b.diagonal())
 }
