@@ -95,8 +95,9 @@ fn landmarks_of_the_real_faces_are_near_the_manual_references() {
     }
 }
 
-/// Against two independent manual annotations (`tests/data/landmarks/second/`): measured 2.41
-/// mm to the first, 2.30 to the second and 2.00 to their midpoint over the 72 landmarks,
+/// Against two independent manual annotations (`tests/data/landmarks/second/`): measured 2.33
+/// mm to the first, 2.06 to the second and 1.84 to their midpoint over the 72 landmarks (2.00
+/// to the midpoint while `sbal` was searched up to `al`'s height),
 /// while the two annotations differ by 2.64 mm. The detector must stay closer to each
 /// annotator than they are to each other, and near their midpoint.
 #[test]
@@ -137,7 +138,7 @@ fn landmarks_are_as_close_to_each_annotator_as_the_annotators_are_to_each_other(
     );
     assert_eq!(count, 72);
     assert!(to_first < between && to_second < between);
-    assert!(to_midpoint < 2.25, "{to_midpoint:.2} mm from the midpoint");
+    assert!(to_midpoint < 1.95, "{to_midpoint:.2} mm from the midpoint");
 }
 
 /// A random-looking rotation about a skew axis by `angle`, as a function on points.

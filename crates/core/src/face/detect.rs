@@ -27,8 +27,10 @@
 //!   faces narrower than the adult mean biocular width), between `sn` and 15 mm above —
 //!   without the convexity the most lateral sideways-facing point lay in the concave alar
 //!   crease behind the ala on the stfaces scans (al 3.5–5.2 mm off, now 0.3–2.3); `sbal` the
-//!   most concave point (least minimal curvature) of the alar base between the midline side
-//!   of `al` and `sn`; `ch` the lateral end of the mouth opening when the mouth is open, else
+//!   most concave point (least minimal curvature) of the alar base: from 70% of `al`'s
+//!   distance to the midline to 1 mm beyond it, from the height of `sn` up to a quarter of
+//!   the way from `al` down to `sn` (searched up to `al`'s height it found the alar-facial
+//!   groove behind the ala on facefuns_f26); `ch` the lateral end of the mouth opening when the mouth is open, else
 //!   the end of the lip line: traced outward from `sto` section by section (x = const, 0.5 mm
 //!   apart, front-most points per 0.1 mm of height) along its most concave points (least
 //!   minimal curvature k2, at most 0.5 mm up or down per step), `ch` is its last point before
@@ -105,6 +107,13 @@ const CURVATURE_RADIUS: f64 = 3.0;
 /// its most lateral point: the wall is nearly parallel to the mid-sagittal plane there, so
 /// the most lateral vertex alone wanders along it with the mesh's noise.
 const ALAR_REACH_BAND: f64 = 0.5;
+
+/// `sbal` is searched from the height of `sn` up to this fraction of the height from `sn` to
+/// `al` below `al`: the alar base joins the lip below the ala's widest point. Searched up to
+/// `al`'s height (and from 3 mm below `sn`), the most concave point was the alar-facial groove
+/// behind the ala on facefuns_f26 (7.8/4.1 mm from the first annotation, 8.5/7.1 from the
+/// second) and the nasolabial fold below `sn` on stfaces_smile's left (10.1/6.4).
+const ALAR_BASE_TOP: f64 = 0.25;
 
 /// Options of [`detect_landmarks`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -636,12 +645,15 @@ impl Face {
             .max_by(|&a, &b| self.local[a].z.total_cmp(&self.local[b].z))
     }
 
+    /// `sbal` candidates on one side: the alar base, below the ala's widest point and above
+    /// the columella's base (see [`ALAR_BASE_TOP`]), costed by minimal curvature.
     fn subalare(&self, sn: Vec3, al: Vec3, sign: f64) -> Vec<(usize, f64)> {
         let k2 = |v: usize| self.curvature[v].map_or(f64::INFINITY, |c| c.k2);
         let reach = al.x * sign;
+        let top = al.y - ALAR_BASE_TOP * (al.y - sn.y);
         self.window(|p| {
             let x = p.x * sign;
-            (0.7 * reach..reach + 1.0).contains(&x) && (sn.y - 3.0..al.y).contains(&p.y)
+            (0.7 * reach..reach + 1.0).contains(&x) && (sn.y..top).contains(&p.y)
         })
         .map(|v| (v, k2(v)))
         .collect()
