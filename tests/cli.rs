@@ -1107,8 +1107,9 @@ fn missing_file_is_named_once_with_the_os_error() {
     assert_eq!(err.matches("os error").count(), 1, "{err}");
 }
 
-/// `--find-scale` on a life-size face finds it near life size (measured: 0.897, this
-/// subject's face being about 10% smaller than the adult means) and reports the factor.
+/// `--find-scale` on a life-size face keeps it at life size (it fits the adult proportions at
+/// its stated size; searched, it came out 0.897, this subject's face being about 10% smaller
+/// than the adult means) and reports the factor.
 #[test]
 fn landmarks_find_scale_reports_the_life_size_factor() {
     let o = trimetric(&[
@@ -1120,7 +1121,7 @@ fn landmarks_find_scale_reports_the_life_size_factor() {
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let scale = v["scale"].as_f64().unwrap();
-    assert!((0.85..1.25).contains(&scale), "scale {scale}");
+    assert_eq!(scale, 1.0);
     assert!(stderr(&o).contains("times life size"), "{}", stderr(&o));
     assert!(
         v["missing"].as_array().unwrap().is_empty(),

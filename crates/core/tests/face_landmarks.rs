@@ -295,6 +295,26 @@ fn a_head_sized_model_without_eyes_is_flagged() {
     );
 }
 
+/// A scan that is a life-size face at its stated size keeps it under the scale search: the
+/// smiling stfaces scan (a wide face: 19% spread, mean size +9% at its size) fitted the adult
+/// proportions better as a face 0.68 times life size, where its alae were lost.
+#[test]
+fn the_scale_search_keeps_a_life_size_face_at_its_size() {
+    let Some(mesh) = face("stfaces_smile.ply") else {
+        return;
+    };
+    let options = DetectOptions {
+        units: Units::Mm,
+        find_scale: true,
+    };
+    let searched = detect_landmarks(&mesh, &options).unwrap();
+    assert_eq!(searched.scale, 1.0);
+    assert_eq!(
+        searched.landmarks.landmarks,
+        detect(&mesh, Units::Mm).landmarks.landmarks
+    );
+}
+
 /// igea is a marble head at 0.38 of life size: at its stated units the landmark windows do
 /// not fit it (mean error 47 mm of the statue), with the life-size search they do. Measured:
 /// factor 2.71 (a face 0.3687 times life size), mean error 1.59 mm of the statue over the 18

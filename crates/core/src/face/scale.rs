@@ -3,7 +3,8 @@
 //! The landmark search works in millimetres of a life-size face (windows such as "18–40 mm
 //! lateral to the inner eye corner"), so a half-size marble head, or a bust modelled in
 //! arbitrary units, defeats it. [`life_size_factor`] finds the factor that makes the scan a
-//! life-size face: the landmarks are detected at a ladder of candidate factors; at each, the
+//! life-size face: unless the scan already is one at its stated size, the landmarks are
+//! detected at a ladder of candidate factors; at each, the
 //! distances between them are compared with adult means (below); the factor whose landmarks
 //! are consistent with one face (small spread of the log ratios) at life size (mean log ratio
 //! near 0) wins, and is corrected once by the mean ratio it implies.
@@ -54,6 +55,10 @@ const MIN_PAIRS: usize = 7;
 /// convex-wall alae). Landmarks that spread wider are on no face's features.
 const MAX_SPREAD: f64 = 0.22;
 
+/// Largest |mean log ratio| of a detection at the stated size for the scan to be taken as a
+/// life-size face as it is: people's faces differ from the adult means by about 10%.
+const LIFE_SIZE_LOG: f64 = 0.2;
+
 /// Range of life-size bounding-box diagonals the ladder covers (a face mask to a bust), mm.
 const DIAGONALS: (f64, f64) = (180.0, 1000.0);
 
@@ -72,6 +77,12 @@ pub struct Fit {
 }
 
 impl Fit {
+    /// Landmarks of a face (spread at most [`MAX_SPREAD`]) whose size is within
+    /// [`LIFE_SIZE_LOG`] of the adult means.
+    fn is_life_size(self) -> bool {
+        self.spread <= MAX_SPREAD && self.mean_log.abs() <= LIFE_SIZE_LOG
+    }
+
     fn badness(self) -> f64 {
         self.spread * self.spread + self.mean_log * self.mean_log
     }
@@ -93,6 +104,12 @@ pub struct LifeSize {
 /// life-size face, how well the landmarks found at that factor fit the adult norms, and the
 /// detection there.
 ///
+/// A scan that is a life-size face at its stated size (the landmarks found there spread by at
+/// most 22% and their mean size is within [`LIFE_SIZE_LOG`] of the adult means) keeps it:
+/// factor 1, no search. Searched, a face of unusual proportions can fit the norms better at a
+/// wrong size: the smiling stfaces scan (a wide face, spread 0.19 at its size) fitted at 0.12
+/// as a face 0.68 times life size, with its alae lost.
+///
 /// # Errors
 /// [`Error::InvalidInput`] when the mesh has no faces, or no candidate factor gives landmarks
 /// consistent with a face (at the best one they spread by more than 22% around the adult
@@ -103,6 +120,9 @@ pub fn life_size_factor(mesh: &TriMesh, units: Units) -> Result<LifeSize> {
         .map(|b| b.diagonal() * units.millimetres())
         .filter(|&d| d > 0.0 && d.is_finite())
         .ok_or_else(|| Error::InvalidInput("face: the mesh has no extent".into()))?;
+    if let Some(stated) = judge(mesh, units, 1.0).filter(|s| s.fit.is_life_size()) {
+        return Ok(stated);
+    }
     let (lo, hi) = (DIAGONALS.0 / diagonal, DIAGONALS.1 / diagonal);
     let steps = ((hi / lo).ln() / STEP.ln()).ceil() as i32;
     let judged: Vec<LifeSize> = (0..=steps)
