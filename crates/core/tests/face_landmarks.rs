@@ -95,9 +95,9 @@ fn landmarks_of_the_real_faces_are_near_the_manual_references() {
     }
 }
 
-/// Against two independent manual annotations (`tests/data/landmarks/second/`): measured 2.33
-/// mm to the first, 2.06 to the second and 1.84 to their midpoint over the 72 landmarks (2.00
-/// to the midpoint while `sbal` was searched up to `al`'s height),
+/// Against two independent manual annotations (`tests/data/landmarks/second/`): measured 2.22
+/// mm to the first, 1.80 to the second and 1.66 to their midpoint over the 72 landmarks (1.84
+/// before the frame was levelled, 2.00 while `sbal` was searched up to `al`'s height),
 /// while the two annotations differ by 2.64 mm. The detector must stay closer to each
 /// annotator than they are to each other, and near their midpoint.
 #[test]
@@ -138,7 +138,7 @@ fn landmarks_are_as_close_to_each_annotator_as_the_annotators_are_to_each_other(
     );
     assert_eq!(count, 72);
     assert!(to_first < between && to_second < between);
-    assert!(to_midpoint < 1.95, "{to_midpoint:.2} mm from the midpoint");
+    assert!(to_midpoint < 1.8, "{to_midpoint:.2} mm from the midpoint");
 }
 
 /// A random-looking rotation about a skew axis by `angle`, as a function on points.
@@ -293,6 +293,22 @@ fn a_head_sized_model_without_eyes_is_flagged() {
         "{:?}",
         found.warnings
     );
+}
+
+/// The facefuns scans are upright in their files (y up, z forward); the levelled frame is
+/// too: measured 1.4° (f26) and 2.1° (m46) from the file's axes, 9.4° and 10.2° with the mean
+/// normal alone, which put `pg` 3.8 and 4.6 mm below both annotations.
+#[test]
+fn the_frame_of_an_upright_scan_is_upright() {
+    for stem in ["facefuns_f26", "facefuns_m46"] {
+        let Some(mesh) = face(&format!("{stem}.ply")) else {
+            return;
+        };
+        let frame = detect(&mesh, Units::Mm).frame;
+        let tilt = frame.up.dot(Vec3::new(0.0, 1.0, 0.0)).acos().to_degrees();
+        eprintln!("{stem}: up {tilt:.1}° from the file's");
+        assert!(tilt < 3.0, "{stem}: up {tilt:.1}° from the file's");
+    }
 }
 
 /// A scan that is a life-size face at its stated size keeps it under the scale search: the

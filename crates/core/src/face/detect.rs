@@ -3,7 +3,10 @@
 //! All lengths below are millimetres in the face frame ([`FaceFrame`]: x to the subject's
 //! left, y up, z forward, origin at the nose tip); a scan in other units is scaled first.
 //!
-//! - **Frame and mid-sagittal plane**: [`super::frame`] (protrusion, mirror ICP).
+//! - **Frame and mid-sagittal plane**: [`super::frame`] (protrusion, mirror ICP), then
+//!   levelled: the landmarks are found once, the frame turned about its left axis by the
+//!   median of the turns that make four lines of the face lean as in an upright face (when
+//!   they agree, see `LEVEL_LINES`), and the landmarks found again.
 //! - **Midline** (`prn n sn ls sto li pg gn`): read off the *profile*, the front-most
 //!   intersection of the surface with the mid-sagittal plane, in 0.5 mm steps of y. `prn` is
 //!   the most forward profile point within 12 mm of the tip; `n` the profile point deepest
@@ -115,6 +118,27 @@ const ALAR_REACH_BAND: f64 = 0.5;
 /// second) and the nasolabial fold below `sn` on stfaces_smile's left (10.1/6.4).
 const ALAR_BASE_TOP: f64 = 0.25;
 
+/// Lines of the face and how they lean in an upright face: `(from, to, angle)`, the angle
+/// (degrees) of `to − from` from up towards forward in the mid-sagittal plane; a bilateral name
+/// without side is the midpoint of the pair. The angles are those of the detector's landmarks
+/// on the four annotated ~1 mm scans in their files' upright frames (facefuns: Frankfort-like;
+/// stfaces: the scanner's, a seated subject); per scan they differ by 1.2–2.7° (standard
+/// deviation), and on each scan the four lines call for turns within 2° of each other. The mean
+/// normal round the nose tip left the facefuns frames pitched 9–10° against those files, which
+/// moved every landmark defined by "most forward" (`prn`, `pg`, `gn`) or "deepest" (`n`) along
+/// the profile: `pg` 3.8/4.6 mm off, levelled 1.2/0.6.
+const LEVEL_LINES: [(&str, &str, f64); 4] = [
+    ("sn", "en", -18.4),
+    ("sn", "ex", -20.4),
+    ("en", "al", 162.2),
+    ("prn", "en", -42.2),
+];
+
+/// Widest spread (degrees) of the turns the lines of [`LEVEL_LINES`] call for at which the
+/// frame is levelled: 0.6–1.9° on the four ~1 mm scans, 4.2° on the range map; 12.5° on
+/// nefertiti and 9.9° on laurana, statues whose eye corners are sculpted or downcast.
+const LEVEL_AGREEMENT: f64 = 5.0;
+
 /// Options of [`detect_landmarks`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct DetectOptions {
@@ -151,7 +175,7 @@ pub struct FaceAnalysis {
 /// [`super::scale`] measurable (no eyes or mouth found) carries a warning.
 pub fn detect_landmarks(mesh: &TriMesh, options: &DetectOptions) -> Result<FaceAnalysis> {
     if !options.find_scale {
-        let mut analysis = detect_at_scale(mesh, options.units, 1.0)?;
+        let mut analysis = detect_at_scale(mesh, options.units, 1.0, Leveling::Level)?;
         let warning = super::scale::proportion_warning(&analysis);
         analysis.warnings.extend(warning);
         return Ok(analysis);
@@ -174,8 +198,24 @@ pub fn detect_landmarks(mesh: &TriMesh, options: &DetectOptions) -> Result<FaceA
     Ok(analysis)
 }
 
+/// Whether a detection turns the frame's up to the face's own (see [`level_frame`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Leveling {
+    /// Detect once more in the levelled frame: what users get.
+    Level,
+    /// Keep the frame of the mirror plane and the mean normal: the scale search's ladder,
+    /// whose fits were measured so (levelled by the `sn`–`en` line alone, igea's best fit
+    /// fell on a wrong factor, 0.20 times life size instead of 0.37).
+    AsFound,
+}
+
 /// [`detect_landmarks`] with the scan taken as `scale` times its size in `units`.
-pub(super) fn detect_at_scale(mesh: &TriMesh, units: Units, scale: f64) -> Result<FaceAnalysis> {
+pub(super) fn detect_at_scale(
+    mesh: &TriMesh,
+    units: Units,
+    scale: f64,
+    leveling: Leveling,
+) -> Result<FaceAnalysis> {
     let mm = units.millimetres() * scale;
     let scaled = TriMesh::new(
         mesh.positions().iter().map(|&p| p * mm).collect(),
@@ -203,9 +243,14 @@ pub(super) fn detect_at_scale(mesh: &TriMesh, units: Units, scale: f64) -> Resul
             cloud.len()
         )));
     }
-    let fit = detect_frame(&scaled, &index, &cloud)?;
-    let face = Face::new(&scaled, fit.frame)?;
-    let found = face.landmarks();
+    let mut fit = detect_frame(&scaled, &index, &cloud)?;
+    let mut found = Face::new(&scaled, fit.frame)?.landmarks();
+    if leveling == Leveling::Level {
+        if let Some(level) = level_frame(fit.frame, &found) {
+            found = Face::new(&scaled, level)?.landmarks();
+            fit.frame = level;
+        }
+    }
     let mut set = LandmarkSet {
         units,
         scale,
@@ -244,6 +289,43 @@ pub(super) fn detect_at_scale(mesh: &TriMesh, units: Units, scale: f64) -> Resul
         mirror,
         warnings,
         scale,
+    })
+}
+
+/// The frame turned about its left axis to the face's own up: each line of [`LEVEL_LINES`]
+/// gives the turn that makes it lean as in an upright face; the median of those is taken when
+/// at least three are found and they agree within [`LEVEL_AGREEMENT`] (else the frame stays:
+/// a landmark is more likely wrong than the face tilted).
+fn level_frame(frame: FaceFrame, found: &BTreeMap<&'static str, Found>) -> Option<FaceFrame> {
+    let at = |name: &str| {
+        found.get(name).map(|f| f.point).or_else(|| {
+            let (r, l) = (
+                found.get(format!("{name}_r").as_str())?,
+                found.get(format!("{name}_l").as_str())?,
+            );
+            Some((r.point + l.point) * 0.5)
+        })
+    };
+    let mut turns: Vec<f64> = LEVEL_LINES
+        .iter()
+        .filter_map(|&(from, to, lean)| {
+            let line = at(to)? - at(from)?;
+            let turn = line.z.atan2(line.y).to_degrees() - lean;
+            Some((turn + 540.0).rem_euclid(360.0) - 180.0)
+        })
+        .collect();
+    turns.sort_by(f64::total_cmp);
+    let (first, last) = (*turns.first()?, *turns.last()?);
+    if turns.len() < 3 || last - first > LEVEL_AGREEMENT {
+        return None;
+    }
+    let n = turns.len();
+    let turn = 0.5 * (turns[(n - 1) / 2] + turns[n / 2]);
+    let (sin, cos) = turn.to_radians().sin_cos();
+    Some(FaceFrame {
+        up: frame.up * cos + frame.forward * sin,
+        forward: frame.forward * cos - frame.up * sin,
+        ..frame
     })
 }
 

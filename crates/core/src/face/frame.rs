@@ -13,7 +13,9 @@
 //! 3. Forward is the mean normal of the face around the tip, within the plane. Up is the
 //!    direction in the plane along which the surface stays closest to the tip: the nasal
 //!    dorsum rises gently towards the forehead, while below the tip the columella drops back
-//!    to the lip.
+//!    to the lip. The landmark detector then levels this frame by lines between its
+//!    landmarks ([`super::detect`]): the mean normal depends on how much of the face the scan
+//!    holds (the facefuns scans come out pitched 9–10°).
 //!
 //! Every step uses only distances, normals and reflections, so the result moves with the scan
 //! under any rigid motion.

@@ -19,7 +19,7 @@
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
-use crate::face::detect::{detect_at_scale, FaceAnalysis};
+use crate::face::detect::{detect_at_scale, FaceAnalysis, Leveling};
 use crate::face::landmark::Units;
 use crate::mesh::TriMesh;
 
@@ -120,14 +120,15 @@ pub fn life_size_factor(mesh: &TriMesh, units: Units) -> Result<LifeSize> {
         .map(|b| b.diagonal() * units.millimetres())
         .filter(|&d| d > 0.0 && d.is_finite())
         .ok_or_else(|| Error::InvalidInput("face: the mesh has no extent".into()))?;
-    if let Some(stated) = judge(mesh, units, 1.0).filter(|s| s.fit.is_life_size()) {
+    if let Some(stated) = judge(mesh, units, 1.0, Leveling::Level).filter(|s| s.fit.is_life_size())
+    {
         return Ok(stated);
     }
     let (lo, hi) = (DIAGONALS.0 / diagonal, DIAGONALS.1 / diagonal);
     let steps = ((hi / lo).ln() / STEP.ln()).ceil() as i32;
     let judged: Vec<LifeSize> = (0..=steps)
         .into_par_iter()
-        .filter_map(|k| judge(mesh, units, lo * STEP.powi(k)))
+        .filter_map(|k| judge(mesh, units, lo * STEP.powi(k), Leveling::AsFound))
         .collect();
     let best = judged
         .into_iter()
@@ -142,7 +143,7 @@ pub fn life_size_factor(mesh: &TriMesh, units: Units) -> Result<LifeSize> {
         })?;
     // One correction by the size the landmarks imply, kept if it fits at least as well.
     let corrected = best.factor * (-best.fit.mean_log).exp();
-    let best = match judge(mesh, units, corrected) {
+    let best = match judge(mesh, units, corrected, Leveling::AsFound) {
         Some(better) if better.fit.badness() <= best.fit.badness() => better,
         _ => best,
     };
@@ -155,13 +156,13 @@ pub fn life_size_factor(mesh: &TriMesh, units: Units) -> Result<LifeSize> {
             100.0 * MAX_SPREAD
         )));
     }
-    Ok(best)
+    Ok(judge(mesh, units, best.factor, Leveling::Level).unwrap_or(best))
 }
 
 /// Detects the landmarks with the scan taken `factor` times its size and compares them with
 /// the adult norms; `None` when detection fails or measures too few pairs.
-fn judge(mesh: &TriMesh, units: Units, factor: f64) -> Option<LifeSize> {
-    let analysis = detect_at_scale(mesh, units, factor).ok()?;
+fn judge(mesh: &TriMesh, units: Units, factor: f64, leveling: Leveling) -> Option<LifeSize> {
+    let analysis = detect_at_scale(mesh, units, factor, leveling).ok()?;
     let fit = fit_to_norms(&analysis, units.millimetres() * factor)?;
     Some(LifeSize {
         factor,
