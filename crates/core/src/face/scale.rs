@@ -105,7 +105,7 @@ pub struct LifeSize {
 /// detection there.
 ///
 /// A scan that is a life-size face at its stated size (the landmarks found there spread by at
-/// most 22% and their mean size is within [`LIFE_SIZE_LOG`] of the adult means) keeps it:
+/// most 22% and their mean size is within ±20% of the adult means) keeps it:
 /// factor 1, no search. Searched, a face of unusual proportions can fit the norms better at a
 /// wrong size: the smiling stfaces scan (a wide face, spread 0.19 at its size) fitted at 0.12
 /// as a face 0.68 times life size, with its alae lost.
