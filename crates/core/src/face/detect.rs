@@ -139,6 +139,10 @@ const LEVEL_LINES: [(&str, &str, f64); 4] = [
 /// nefertiti and 9.9° on laurana, statues whose eye corners are sculpted or downcast.
 const LEVEL_AGREEMENT: f64 = 5.0;
 
+/// Pieces of a scan holding less of its faces than this share are debris: no landmark is
+/// looked for on them. The raw range map put `ch_r` on a piece of 20 vertices (of 93 000).
+const MIN_PIECE_SHARE: f64 = 0.01;
+
 /// Options of [`detect_landmarks`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct DetectOptions {
@@ -329,6 +333,26 @@ fn level_frame(frame: FaceFrame, found: &BTreeMap<&'static str, Found>) -> Optio
     })
 }
 
+/// The vertices of the scan's fragments: pieces holding less than [`MIN_PIECE_SHARE`] of its
+/// faces (debris of a raw scan), where no landmark is looked for.
+fn fragment_vertices(mesh: &TriMesh) -> Vec<bool> {
+    let pieces = mesh.connectivity().components();
+    let total: usize = pieces.face_counts.iter().sum();
+    let mut on_fragment = vec![false; mesh.vertex_count()];
+    for (face, &piece) in mesh.faces().iter().zip(&pieces.face_component) {
+        let small = pieces
+            .face_counts
+            .get(piece as usize)
+            .is_some_and(|&n| (n as f64) < MIN_PIECE_SHARE * total as f64);
+        if small {
+            for &v in face {
+                on_fragment[v as usize] = true;
+            }
+        }
+    }
+    on_fragment
+}
+
 fn scale_frame(frame: FaceFrame, factor: f64) -> FaceFrame {
     FaceFrame {
         origin: frame.origin * factor,
@@ -433,11 +457,13 @@ impl Face {
             .map(|&p| frame.to_local(p))
             .collect();
         let conn = mesh.connectivity();
+        let on_fragment = fragment_vertices(mesh);
         let in_region: Vec<bool> = local
             .iter()
             .enumerate()
             .map(|(v, l)| {
                 !conn.is_unused_vertex(v as u32)
+                    && !on_fragment[v]
                     && l.x.abs() < 85.0
                     && (PROFILE_RANGE.0..PROFILE_RANGE.1).contains(&l.y)
                     && l.z > -90.0
@@ -464,12 +490,17 @@ impl Face {
         let rim = (0..mesh.vertex_count() as u32)
             .map(|v| conn.is_boundary_vertex(v))
             .collect();
+        let off_fragments = |e: &u32| {
+            let [a, b] = conn.edge_vertices(*e);
+            !on_fragment[a as usize] && !on_fragment[b as usize]
+        };
         let edges: Vec<[u32; 2]> = (0..conn.edge_count() as u32)
+            .filter(off_fragments)
             .map(|e| conn.edge_vertices(e))
             .collect();
         let rim_edges = (0..conn.edge_count() as u32)
-            .filter(|&e| conn.is_boundary_edge(e))
-            .map(|e| edges[e as usize])
+            .filter(|&e| conn.is_boundary_edge(e) && off_fragments(&e))
+            .map(|e| conn.edge_vertices(e))
             .collect();
         let profile = front_section(&edges, &local, 0.0, PROFILE_STEP)
             .into_iter()
