@@ -230,6 +230,7 @@ fn every_shared_face_gets_landmarks_or_a_clear_error() {
             for (name, e) in errors.iter().filter(|e| e.0.starts_with("al_")) {
                 assert!(*e < 12.0, "{stem}: {name} off by {e:.1} mm");
             }
+            assert_no_landmark_on_debris(&mesh, &found.landmarks);
         }
     }
     let Some(mesh) = face("demosthenes-low-res.obj") else {
@@ -244,6 +245,28 @@ fn every_shared_face_gets_landmarks_or_a_clear_error() {
         warnings.iter().any(|w| w.contains("does not fit a face")),
         "{warnings:?}"
     );
+}
+
+/// No landmark lies on a piece of the scan holding less than 1% of its faces (the raw range
+/// map's 17 pieces include one of 20 vertices beside the mouth, where `ch_r` had landed).
+fn assert_no_landmark_on_debris(mesh: &TriMesh, landmarks: &LandmarkSet) {
+    let pieces = mesh.connectivity().components();
+    let total: usize = pieces.face_counts.iter().sum();
+    let mut piece_of_vertex = vec![None; mesh.vertex_count()];
+    for (face, &piece) in mesh.faces().iter().zip(&pieces.face_component) {
+        for &v in face {
+            piece_of_vertex[v as usize] = pieces.face_counts.get(piece as usize);
+        }
+    }
+    for (name, landmark) in &landmarks.landmarks {
+        let faces = piece_of_vertex[landmark.vertex as usize]
+            .copied()
+            .unwrap_or(0);
+        assert!(
+            faces as f64 >= 0.01 * total as f64,
+            "{name} on a piece of {faces} of {total} faces"
+        );
+    }
 }
 
 /// The warnings of a detection, or of the failed detection's own size check.
