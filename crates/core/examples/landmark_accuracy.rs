@@ -8,10 +8,11 @@
 //! detected point is most mirror-symmetric (the offset of the best plane parallel to the
 //! mid-sagittal one, searched ±6 mm in 0.25 mm steps) and where the reference lies.
 //!
-//! Where a second, independent annotation exists (`tests/data/landmarks/second/`), each face
-//! also gets the mean error against it and against the midpoint of the two annotations, and
-//! the mean distance between the two annotations themselves (how reproducible the manual
-//! reference is).
+//! Where further, independent annotations exist (`tests/data/landmarks/second/`: all 18
+//! landmarks; `third/`: `al`, `sbal`, `ex`, `gn`), each face also gets the mean error against
+//! each annotation and against their consensus (per landmark, the centroid of the annotations
+//! that have it), and the mean distance between two annotations of a landmark (how
+//! reproducible the manual reference is).
 
 use std::path::Path;
 use std::time::Instant;
@@ -55,7 +56,7 @@ fn main() {
         .unwrap_or_else(|| root.join("../../../shared/data"))
         .join("faces");
     let mut all = Vec::new();
-    let mut with_second = Vec::new();
+    let mut comparisons = Tallies::default();
     for (stem, file) in FACES {
         if !only.is_empty() && !only.iter().any(|o| o == stem) {
             continue;
@@ -110,85 +111,131 @@ fn main() {
             errors.len(),
             found.warnings
         );
-        let second = root.join(format!("tests/data/landmarks/second/{stem}.json"));
-        if second.exists() {
-            let second = LandmarkSet::load(&second).unwrap();
-            let c = compare_annotations(&found.landmarks, &reference, &second);
-            println!(
-                "  second annotation: mean {:.2} mm; midpoint of the two {:.2} mm; \
-                 the two annotations differ by {:.2} mm (over {})",
-                c.to_second, c.to_midpoint, c.between, c.count
-            );
-            with_second.push(c);
+        let more: Vec<LandmarkSet> = MORE_ANNOTATIONS
+            .iter()
+            .map(|folder| root.join(format!("tests/data/landmarks/{folder}/{stem}.json")))
+            .filter(|path| path.exists())
+            .map(|path| LandmarkSet::load(&path).unwrap())
+            .collect();
+        if !more.is_empty() {
+            let mut annotations = vec![reference.clone()];
+            annotations.extend(more);
+            let tallies = compare_annotations(&found.landmarks, &annotations);
+            println!("  {}", tallies.describe());
+            comparisons.add(&tallies);
         }
         all.extend(errors);
     }
     let mean = all.iter().sum::<f64>() / all.len().max(1) as f64;
     println!("overall mean {mean:.2} mm over {}", all.len());
-    if !with_second.is_empty() {
-        let n: usize = with_second.iter().map(|c| c.count).sum();
-        let total = |f: fn(&Comparison) -> f64| {
-            with_second
-                .iter()
-                .map(|c| f(c) * c.count as f64)
-                .sum::<f64>()
-                / n as f64
-        };
-        println!(
-            "faces with two annotations ({n} landmarks): detector to the first {:.2} mm, to \
-             the second {:.2}, to their midpoint {:.2}; the two annotations differ by {:.2}",
-            total(|c| c.to_first),
-            total(|c| c.to_second),
-            total(|c| c.to_midpoint),
-            total(|c| c.between)
-        );
+    if comparisons.consensus.count > 0 {
+        println!("faces annotated more than once: {}", comparisons.describe());
     }
 }
 
-/// Mean distances (mm) over the landmarks found and in both annotations.
-struct Comparison {
+/// The annotations beyond the first, by folder of `tests/data/landmarks/`.
+const MORE_ANNOTATIONS: [&str; 2] = ["second", "third"];
+
+/// A sum of distances (mm) and how many there are.
+#[derive(Clone, Copy, Default)]
+struct Tally {
+    sum: f64,
     count: usize,
-    to_first: f64,
-    to_second: f64,
-    to_midpoint: f64,
-    between: f64,
 }
 
-fn compare_annotations(
-    found: &LandmarkSet,
-    first: &LandmarkSet,
-    second: &LandmarkSet,
-) -> Comparison {
-    let mm = first.units.millimetres();
-    let mut sums = [0.0; 4];
-    let mut count = 0;
+impl Tally {
+    fn add(&mut self, distance: f64) {
+        self.sum += distance;
+        self.count += 1;
+    }
+
+    fn merge(&mut self, other: Tally) {
+        self.sum += other.sum;
+        self.count += other.count;
+    }
+
+    fn mean(self) -> f64 {
+        self.sum / self.count.max(1) as f64
+    }
+}
+
+/// The detector's distances to each annotation and to their consensus, and the annotations'
+/// distances to each other, over the landmarks found and annotated at least twice.
+#[derive(Default)]
+struct Tallies {
+    /// Per annotation (first, second, ...).
+    to_each: Vec<Tally>,
+    consensus: Tally,
+    /// Per landmark, the mean distance between two of its annotations.
+    between: Tally,
+    /// Each annotation's distance to the centroid of the other annotations of the landmark:
+    /// how far an annotator is from the others' consensus, to set beside the detector's.
+    to_others: Tally,
+}
+
+impl Tallies {
+    fn add(&mut self, other: &Tallies) {
+        if self.to_each.len() < other.to_each.len() {
+            self.to_each.resize(other.to_each.len(), Tally::default());
+        }
+        for (mine, theirs) in self.to_each.iter_mut().zip(&other.to_each) {
+            mine.merge(*theirs);
+        }
+        self.consensus.merge(other.consensus);
+        self.between.merge(other.between);
+        self.to_others.merge(other.to_others);
+    }
+
+    fn describe(&self) -> String {
+        const ORDINALS: [&str; 3] = ["first", "second", "third"];
+        let each: Vec<String> = (ORDINALS.iter().zip(&self.to_each))
+            .map(|(name, t)| format!("{name} {:.2} ({})", t.mean(), t.count))
+            .collect();
+        format!(
+            "detector to the {}; to their consensus {:.2} mm over {}; two annotations differ \
+             by {:.2} mm, one lies {:.2} mm from the consensus of the others",
+            each.join(", "),
+            self.consensus.mean(),
+            self.consensus.count,
+            self.between.mean(),
+            self.to_others.mean()
+        )
+    }
+}
+
+/// Compares the detector's landmarks with several annotations of the same scan (the first
+/// gives the units).
+fn compare_annotations(found: &LandmarkSet, annotations: &[LandmarkSet]) -> Tallies {
+    let mm = annotations[0].units.millimetres();
+    let mut tallies = Tallies {
+        to_each: vec![Tally::default(); annotations.len()],
+        ..Tallies::default()
+    };
     for name in LANDMARK_NAMES {
-        let (Some(f), Some(a), Some(b)) = (
-            found.position(name),
-            first.position(name),
-            second.position(name),
-        ) else {
+        let Some(f) = found.position(name) else {
             continue;
         };
-        let midpoint = a.lerp(b, 0.5);
-        for (sum, d) in sums.iter_mut().zip([
-            f.distance(a),
-            f.distance(b),
-            f.distance(midpoint),
-            a.distance(b),
-        ]) {
-            *sum += d * mm;
+        let placed: Vec<(usize, trimetric::Vec3)> = (annotations.iter().enumerate())
+            .filter_map(|(k, a)| Some((k, a.position(name)?)))
+            .collect();
+        if placed.len() < 2 {
+            continue;
         }
-        count += 1;
+        let sum = placed.iter().fold(trimetric::Vec3::ZERO, |s, p| s + p.1);
+        let n = placed.len() as f64;
+        tallies.consensus.add(f.distance(sum * (1.0 / n)) * mm);
+        let mut pairs = Tally::default();
+        for (i, &(k, p)) in placed.iter().enumerate() {
+            tallies.to_each[k].add(f.distance(p) * mm);
+            let others = (sum - p) * (1.0 / (n - 1.0));
+            tallies.to_others.add(p.distance(others) * mm);
+            for &(_, q) in &placed[i + 1..] {
+                pairs.add(p.distance(q) * mm);
+            }
+        }
+        tallies.between.add(pairs.mean());
     }
-    let mean = |s: f64| s / count.max(1) as f64;
-    Comparison {
-        count,
-        to_first: mean(sums[0]),
-        to_second: mean(sums[1]),
-        to_midpoint: mean(sums[2]),
-        between: mean(sums[3]),
-    }
+    tallies
 }
 
 /// For each midline landmark: the lateral offset (mm, towards the subject's left) of the plane

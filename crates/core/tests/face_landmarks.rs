@@ -95,15 +95,20 @@ fn landmarks_of_the_real_faces_are_near_the_manual_references() {
     }
 }
 
-/// Against two independent manual annotations (`tests/data/landmarks/second/`): measured 2.22
-/// mm to the first, 1.80 to the second and 1.66 to their midpoint over the 72 landmarks (1.84
-/// before the frame was levelled, 2.00 while `sbal` was searched up to `al`'s height),
-/// while the two annotations differ by 2.64 mm. The detector must stay closer to each
-/// annotator than they are to each other, and near their midpoint.
+/// Against three independent manual annotations (the first; `second/`, all 18 landmarks;
+/// `third/`, the disputed `al`, `sbal`, `ex` and `gn`): measured 2.30 mm to the first, 1.66 to
+/// the second, 2.17 to the third (its 28) and 1.41 to their consensus (per landmark, the
+/// centroid of its annotations) over the 72 landmarks, while the first two differ by 2.64 mm
+/// and an annotation lies 2.23 mm from the consensus of the others (the midpoint of the first
+/// two was 1.66 mm away before `al` moved to the middle of the ala's wall, 1.84 before the
+/// frame was levelled). The detector must stay closer to each of the first two annotators than
+/// they are to each other, and closer to the consensus than an annotator is to the others'.
 #[test]
 fn landmarks_are_as_close_to_each_annotator_as_the_annotators_are_to_each_other() {
-    let mut sums = [0.0; 4];
-    let mut count = 0;
+    // Sums of distances: to the first, to the second, between those two, to the consensus, and
+    // from each annotation to the others' consensus; and how many of the last.
+    let mut sums = [0.0; 5];
+    let (mut count, mut placements) = (0, 0);
     for stem in [
         "facefuns_f26",
         "facefuns_m46",
@@ -114,31 +119,48 @@ fn landmarks_are_as_close_to_each_annotator_as_the_annotators_are_to_each_other(
             return;
         };
         let found = detect(&mesh, Units::Mm).landmarks;
-        let (first, second) = (reference(stem), annotation("second", stem));
-        for (name, a) in &first.landmarks {
-            let b = second.position(name).unwrap();
+        let annotations = [
+            reference(stem),
+            annotation("second", stem),
+            annotation("third", stem),
+        ];
+        for name in annotations[0].landmarks.keys() {
+            let placed: Vec<Vec3> = annotations
+                .iter()
+                .filter_map(|a| a.position(name))
+                .collect();
             let f = found.position(name).unwrap();
-            let midpoint = a.position.lerp(b, 0.5);
-            let distances = [
-                f.distance(a.position),
-                f.distance(b),
-                f.distance(midpoint),
-                a.position.distance(b),
-            ];
-            for (sum, d) in sums.iter_mut().zip(distances) {
+            let total = placed.iter().fold(Vec3::ZERO, |s, &p| s + p);
+            let n = placed.len() as f64;
+            for (sum, d) in sums.iter_mut().zip([
+                f.distance(placed[0]),
+                f.distance(placed[1]),
+                placed[0].distance(placed[1]),
+                f.distance(total * (1.0 / n)),
+            ]) {
                 *sum += d;
+            }
+            for &p in &placed {
+                sums[4] += p.distance((total - p) * (1.0 / (n - 1.0)));
+                placements += 1;
             }
             count += 1;
         }
     }
-    let [to_first, to_second, to_midpoint, between] = sums.map(|s| s / count as f64);
+    let [to_first, to_second, between, to_consensus] = [0, 1, 2, 3].map(|k| sums[k] / count as f64);
+    let annotator_to_others = sums[4] / placements as f64;
     eprintln!(
-        "to the first {to_first:.2} mm, the second {to_second:.2}, the midpoint \
-         {to_midpoint:.2}; the annotations differ by {between:.2}"
+        "to the first {to_first:.2} mm, the second {to_second:.2}, the consensus \
+         {to_consensus:.2}; the first two differ by {between:.2}, an annotation lies \
+         {annotator_to_others:.2} from the others' consensus"
     );
     assert_eq!(count, 72);
     assert!(to_first < between && to_second < between);
-    assert!(to_midpoint < 1.8, "{to_midpoint:.2} mm from the midpoint");
+    assert!(to_consensus < annotator_to_others);
+    assert!(
+        to_consensus < 1.5,
+        "{to_consensus:.2} mm from the consensus"
+    );
 }
 
 /// A random-looking rotation about a skew axis by `angle`, as a function on points.

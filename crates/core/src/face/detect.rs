@@ -5,7 +5,7 @@
 //!
 //! - **Frame and mid-sagittal plane**: [`super::frame`] (protrusion, mirror ICP), then
 //!   levelled: the landmarks are found once, the frame turned about its left axis by the
-//!   median of the turns that make four lines of the face lean as in an upright face (when
+//!   median of the turns that make three lines of the face lean as in an upright face (when
 //!   they agree, see `LEVEL_LINES`), and the landmarks found again.
 //! - **Midline** (`prn n sn ls sto li pg gn`): read off the *profile*, the front-most
 //!   intersection of the surface with the mid-sagittal plane, in 0.5 mm steps of y. `prn` is
@@ -106,9 +106,11 @@ const LIP_SECTION_BIN: f64 = 0.1;
 /// Curvature ball radius, mm.
 const CURVATURE_RADIUS: f64 = 3.0;
 
-/// `al` is the most forward point of the ala's convex side wall within this distance (mm) of
-/// its most lateral point: the wall is nearly parallel to the mid-sagittal plane there, so
-/// the most lateral vertex alone wanders along it with the mesh's noise.
+/// `al` is the vertex nearest the middle of the ala's convex side wall within this distance
+/// (mm) of its most lateral point: the wall is nearly parallel to the mid-sagittal plane there,
+/// so the most lateral vertex alone wanders along it with the mesh's noise. (Its most forward
+/// vertex, used before, sat 3–4 mm in front of where the second and third annotations put
+/// `al`, mid-wall.)
 const ALAR_REACH_BAND: f64 = 0.5;
 
 /// `sbal` is searched from the height of `sn` up to this fraction of the height from `sn` to
@@ -123,20 +125,21 @@ const ALAR_BASE_TOP: f64 = 0.25;
 /// without side is the midpoint of the pair. The angles are those of the detector's landmarks
 /// on the four annotated ~1 mm scans in their files' upright frames (facefuns: Frankfort-like;
 /// stfaces: the scanner's, a seated subject); per scan they differ by 1.2–2.7° (standard
-/// deviation), and on each scan the four lines call for turns within 2° of each other. The mean
-/// normal round the nose tip left the facefuns frames pitched 9–10° against those files, which
-/// moved every landmark defined by "most forward" (`prn`, `pg`, `gn`) or "deepest" (`n`) along
-/// the profile: `pg` 3.8/4.6 mm off, levelled 1.2/0.6.
-const LEVEL_LINES: [(&str, &str, f64); 4] = [
+/// deviation), and on each scan the three lines call for turns within 2° of each other. The
+/// mean normal round the nose tip left the facefuns frames pitched 9–10° against those files,
+/// which moved every landmark defined by "most forward" (`prn`, `pg`, `gn`) or "deepest" (`n`)
+/// along the profile: `pg` 3.8/4.6 mm off, levelled 1.2/0.6. A fourth line, from the
+/// endocanthia to the alae, was dropped: `al` is soft along the ala's wall (three annotations
+/// differ there by 2–7 mm), and on the range map its line alone disagreed by 6°.
+const LEVEL_LINES: [(&str, &str, f64); 3] = [
     ("sn", "en", -18.4),
     ("sn", "ex", -20.4),
-    ("en", "al", 162.2),
     ("prn", "en", -42.2),
 ];
 
 /// Widest spread (degrees) of the turns the lines of [`LEVEL_LINES`] call for at which the
-/// frame is levelled: 0.6–1.9° on the four ~1 mm scans, 4.2° on the range map; 12.5° on
-/// nefertiti and 9.9° on laurana, statues whose eye corners are sculpted or downcast.
+/// frame is levelled: 0.6–1.8° on the four ~1 mm scans, 4.2° on the range map; 12.5° on
+/// nefertiti and 6.8° on laurana, statues whose eye corners are sculpted or downcast.
 const LEVEL_AGREEMENT: f64 = 5.0;
 
 /// Pieces of a scan holding less of its faces than this share are debris: no landmark is
@@ -298,7 +301,7 @@ pub(super) fn detect_at_scale(
 
 /// The frame turned about its left axis to the face's own up: each line of [`LEVEL_LINES`]
 /// gives the turn that makes it lean as in an upright face; the median of those is taken when
-/// at least three are found and they agree within [`LEVEL_AGREEMENT`] (else the frame stays:
+/// all are found and they agree within [`LEVEL_AGREEMENT`] (else the frame stays:
 /// a landmark is more likely wrong than the face tilted).
 fn level_frame(frame: FaceFrame, found: &BTreeMap<&'static str, Found>) -> Option<FaceFrame> {
     let at = |name: &str| {
@@ -320,7 +323,7 @@ fn level_frame(frame: FaceFrame, found: &BTreeMap<&'static str, Found>) -> Optio
         .collect();
     turns.sort_by(f64::total_cmp);
     let (first, last) = (*turns.first()?, *turns.last()?);
-    if turns.len() < 3 || last - first > LEVEL_AGREEMENT {
+    if turns.len() < LEVEL_LINES.len() || last - first > LEVEL_AGREEMENT {
         return None;
     }
     let n = turns.len();
@@ -735,9 +738,9 @@ impl Face {
         }))
     }
 
-    /// `al` on one side: the most lateral point of the ala's side wall (facing sideways and
-    /// convex: the concave alar crease behind it flares out farther on some noses), then the
-    /// most forward one within [`ALAR_REACH_BAND`] of it.
+    /// `al` on one side: the middle of the outermost part (within [`ALAR_REACH_BAND`] of the
+    /// most lateral point) of the ala's side wall (facing sideways and convex: the concave
+    /// alar crease behind it flares out farther on some noses).
     fn alare(&self, sn: Vec3, sign: f64, width: f64) -> Option<usize> {
         let wall = self
             .window(|p| {
@@ -753,9 +756,18 @@ impl Face {
             .iter()
             .map(|&v| self.local[v].x * sign)
             .fold(f64::NEG_INFINITY, f64::max);
-        wall.into_iter()
+        let outermost: Vec<usize> = wall
+            .into_iter()
             .filter(|&v| self.local[v].x * sign >= reach - ALAR_REACH_BAND)
-            .max_by(|&a, &b| self.local[a].z.total_cmp(&self.local[b].z))
+            .collect();
+        let middle = outermost
+            .iter()
+            .fold(Vec3::ZERO, |sum, &v| sum + self.local[v])
+            * (1.0 / outermost.len().max(1) as f64);
+        outermost.into_iter().min_by(|&a, &b| {
+            let off = |v: usize| self.local[v].distance(middle);
+            off(a).total_cmp(&off(b))
+        })
     }
 
     /// `sbal` candidates on one side: the alar base, below the ala's widest point and above
