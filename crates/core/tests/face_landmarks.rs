@@ -96,19 +96,21 @@ fn landmarks_of_the_real_faces_are_near_the_manual_references() {
 }
 
 /// Against three independent manual annotations (the first; `second/`, all 18 landmarks;
-/// `third/`, the disputed `al`, `sbal`, `ex` and `gn`): measured 2.30 mm to the first, 1.66 to
-/// the second, 2.17 to the third (its 28) and 1.41 to their consensus (per landmark, the
-/// centroid of its annotations) over the 72 landmarks, while the first two differ by 2.64 mm
-/// and an annotation lies 2.23 mm from the consensus of the others (the midpoint of the first
-/// two was 1.66 mm away before `al` moved to the middle of the ala's wall, 1.84 before the
-/// frame was levelled). The detector must stay closer to each of the first two annotators than
-/// they are to each other, and closer to the consensus than an annotator is to the others'.
+/// `third/`, the disputed `al`, `sbal`, `ex` and `gn`): measured 2.24 mm to the first, 1.63 to
+/// the second, 2.09 to the third (its 28) and 1.33 to their consensus (per landmark, the
+/// centroid of its annotations) over the 72 landmarks, the worst 3.8 mm, while the first two
+/// differ by 2.64 mm and an annotation lies 2.23 mm from the consensus of the others (1.60 mm
+/// from the consensus and 4.6 at worst before `al` moved to the middle of the ala's wall and
+/// `sbal`'s window was lifted off `sn`'s height). The detector must stay closer to each of the
+/// first two annotators than they are to each other, closer to the consensus than an
+/// annotator is to the others', and no landmark 4 mm or more from the consensus.
 #[test]
 fn landmarks_are_as_close_to_each_annotator_as_the_annotators_are_to_each_other() {
     // Sums of distances: to the first, to the second, between those two, to the consensus, and
     // from each annotation to the others' consensus; and how many of the last.
     let mut sums = [0.0; 5];
     let (mut count, mut placements) = (0, 0);
+    let mut worst = (String::new(), 0.0);
     for stem in [
         "facefuns_f26",
         "facefuns_m46",
@@ -132,13 +134,17 @@ fn landmarks_are_as_close_to_each_annotator_as_the_annotators_are_to_each_other(
             let f = found.position(name).unwrap();
             let total = placed.iter().fold(Vec3::ZERO, |s, &p| s + p);
             let n = placed.len() as f64;
+            let to_consensus = f.distance(total * (1.0 / n));
             for (sum, d) in sums.iter_mut().zip([
                 f.distance(placed[0]),
                 f.distance(placed[1]),
                 placed[0].distance(placed[1]),
-                f.distance(total * (1.0 / n)),
+                to_consensus,
             ]) {
                 *sum += d;
+            }
+            if to_consensus > worst.1 {
+                worst = (format!("{stem} {name}"), to_consensus);
             }
             for &p in &placed {
                 sums[4] += p.distance((total - p) * (1.0 / (n - 1.0)));
@@ -158,8 +164,15 @@ fn landmarks_are_as_close_to_each_annotator_as_the_annotators_are_to_each_other(
     assert!(to_first < between && to_second < between);
     assert!(to_consensus < annotator_to_others);
     assert!(
-        to_consensus < 1.5,
+        to_consensus < 1.4,
         "{to_consensus:.2} mm from the consensus"
+    );
+    // The goal: no landmark worse than 4 mm.
+    assert!(
+        worst.1 < 4.0,
+        "{} {:.2} mm from the consensus",
+        worst.0,
+        worst.1
     );
 }
 

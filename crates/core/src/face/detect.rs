@@ -120,6 +120,13 @@ const ALAR_REACH_BAND: f64 = 0.5;
 /// second) and the nasolabial fold below `sn` on stfaces_smile's left (10.1/6.4).
 const ALAR_BASE_TOP: f64 = 0.25;
 
+/// `sbal` is searched from this fraction of the height from `sn` to `al` above `sn`: the
+/// consensus of three annotations puts it 2.6–5.6 mm above `sn` on all eight sides of the
+/// four ~1 mm scans. From `sn`'s height, stfaces_smile's left took the crease 3–5 mm below
+/// where all three put it (4.6 mm from their consensus, 0.3 from 15%); the result is the same
+/// from 10% to 20%.
+const ALAR_BASE_BOTTOM: f64 = 0.15;
+
 /// Lines of the face and how they lean in an upright face: `(from, to, angle)`, the angle
 /// (degrees) of `to − from` from up towards forward in the mid-sagittal plane; a bilateral name
 /// without side is the midpoint of the pair. The angles are those of the detector's landmarks
@@ -771,14 +778,19 @@ impl Face {
     }
 
     /// `sbal` candidates on one side: the alar base, below the ala's widest point and above
-    /// the columella's base (see [`ALAR_BASE_TOP`]), costed by minimal curvature.
+    /// the columella's base (see [`ALAR_BASE_TOP`] and [`ALAR_BASE_BOTTOM`]), costed by
+    /// minimal curvature.
     fn subalare(&self, sn: Vec3, al: Vec3, sign: f64) -> Vec<(usize, f64)> {
         let k2 = |v: usize| self.curvature[v].map_or(f64::INFINITY, |c| c.k2);
         let reach = al.x * sign;
-        let top = al.y - ALAR_BASE_TOP * (al.y - sn.y);
+        let height = al.y - sn.y;
+        let (bottom, top) = (
+            sn.y + ALAR_BASE_BOTTOM * height,
+            al.y - ALAR_BASE_TOP * height,
+        );
         self.window(|p| {
             let x = p.x * sign;
-            (0.7 * reach..reach + 1.0).contains(&x) && (sn.y..top).contains(&p.y)
+            (0.7 * reach..reach + 1.0).contains(&x) && (bottom..top).contains(&p.y)
         })
         .map(|v| (v, k2(v)))
         .collect()
