@@ -24,15 +24,15 @@
 //! - **Bilateral** (searched in mirrored windows on both sides):
 //!   `en` the most concave point (least mean curvature) of the inner eye region 8–26 mm from
 //!   the midline and 16 mm below to 2 mm above `n`; `ex` the most concave point of the eye
-//!   fissure region 18–40 mm lateral to `en`, 6 mm below to 7 mm above it; `al` the most
-//!   forward point within 0.5 mm of the most lateral one of the nasal ala's convex side wall
+//!   fissure region 18–40 mm lateral to `en`, 6 mm below to 7 mm above it; `al` the vertex
+//!   nearest the middle of the outermost 0.5 mm of the nasal ala's convex side wall
 //!   (normal facing sideways, mean curvature > 0) 6–30 mm from the midline (scaled down on
 //!   faces narrower than the adult mean biocular width), between `sn` and 15 mm above —
 //!   without the convexity the most lateral sideways-facing point lay in the concave alar
 //!   crease behind the ala on the stfaces scans (al 3.5–5.2 mm off, now 0.3–2.3); `sbal` the
 //!   most concave point (least minimal curvature) of the alar base: from 70% of `al`'s
-//!   distance to the midline to 1 mm beyond it, from the height of `sn` up to a quarter of
-//!   the way from `al` down to `sn` (searched up to `al`'s height it found the alar-facial
+//!   distance to the midline to 1 mm beyond it, from 15% to 75% of the way up from `sn`'s
+//!   height to `al`'s (searched up to `al`'s height it found the alar-facial
 //!   groove behind the ala on facefuns_f26); `ch` the lateral end of the mouth opening when the mouth is open, else
 //!   the end of the lip line: traced outward from `sto` section by section (x = const, 0.5 mm
 //!   apart, front-most points per 0.1 mm of height) along its most concave points (least
@@ -113,8 +113,8 @@ const CURVATURE_RADIUS: f64 = 3.0;
 /// `al`, mid-wall.)
 const ALAR_REACH_BAND: f64 = 0.5;
 
-/// `sbal` is searched from the height of `sn` up to this fraction of the height from `sn` to
-/// `al` below `al`: the alar base joins the lip below the ala's widest point. Searched up to
+/// `sbal` is searched up to this fraction of the height from `sn` to `al` below `al`: the
+/// alar base joins the lip below the ala's widest point. Searched up to
 /// `al`'s height (and from 3 mm below `sn`), the most concave point was the alar-facial groove
 /// behind the ala on facefuns_f26 (7.8/4.1 mm from the first annotation, 8.5/7.1 from the
 /// second) and the nasolabial fold below `sn` on stfaces_smile's left (10.1/6.4).
