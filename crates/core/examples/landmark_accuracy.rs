@@ -8,8 +8,8 @@
 //! detected point is most mirror-symmetric (the offset of the best plane parallel to the
 //! mid-sagittal one, searched ±6 mm in 0.25 mm steps) and where the reference lies.
 //!
-//! Where further, independent annotations exist (`tests/data/landmarks/second/`: all 18
-//! landmarks; `third/`: `al`, `sbal`, `ex`, `gn`), each face also gets the mean error against
+//! Where further, independent annotations exist (`tests/data/landmarks/second/` and
+//! `third/`), each face also gets the mean error against
 //! each annotation and against their consensus (per landmark, the centroid of the annotations
 //! that have it), and the mean distance between two annotations of a landmark (how
 //! reproducible the manual reference is).

@@ -95,15 +95,14 @@ fn landmarks_of_the_real_faces_are_near_the_manual_references() {
     }
 }
 
-/// Against three independent manual annotations (the first; `second/`, all 18 landmarks;
-/// `third/`, the disputed `al`, `sbal`, `ex` and `gn`): measured 2.24 mm to the first, 1.63 to
-/// the second, 2.09 to the third (its 28) and 1.33 to their consensus (per landmark, the
-/// centroid of its annotations) over the 72 landmarks, the worst 3.8 mm, while the first two
-/// differ by 2.64 mm and an annotation lies 2.23 mm from the consensus of the others (1.60 mm
-/// from the consensus and 4.6 at worst before `al` moved to the middle of the ala's wall and
-/// `sbal`'s window was lifted off `sn`'s height). The detector must stay closer to each of the
-/// first two annotators than they are to each other, closer to the consensus than an
-/// annotator is to the others', and no landmark 4 mm or more from the consensus.
+/// Against three independent manual annotations of all 18 landmarks (the first, `second/`,
+/// `third/`): measured 2.24 mm to the first, 1.45 to the second, 1.66 to the third and 1.30 to
+/// their consensus (per landmark, the centroid of the three) over the 72 landmarks, the worst
+/// 3.8 mm, while the first two differ by 2.64 mm and an annotation lies 1.84 mm from the
+/// consensus of the other two (1.39 mm from the consensus before `ex` followed its crease
+/// outward; 4.6 at worst before `sbal`'s window was lifted off `sn`'s height). The detector
+/// must stay closer to each of the first two annotators than they are to each other, closer to
+/// the consensus than an annotator is to the others', and no landmark 4 mm or more from it.
 #[test]
 fn landmarks_are_as_close_to_each_annotator_as_the_annotators_are_to_each_other() {
     // Sums of distances: to the first, to the second, between those two, to the consensus, and
@@ -164,7 +163,7 @@ fn landmarks_are_as_close_to_each_annotator_as_the_annotators_are_to_each_other(
     assert!(to_first < between && to_second < between);
     assert!(to_consensus < annotator_to_others);
     assert!(
-        to_consensus < 1.4,
+        to_consensus < 1.35,
         "{to_consensus:.2} mm from the consensus"
     );
     // The goal: no landmark worse than 4 mm.

@@ -24,7 +24,8 @@
 //! - **Bilateral** (searched in mirrored windows on both sides):
 //!   `en` the most concave point (least mean curvature) of the inner eye region 8–26 mm from
 //!   the midline and 16 mm below to 2 mm above `n`; `ex` the most concave point of the eye
-//!   fissure region 18–40 mm lateral to `en`, 6 mm below to 7 mm above it; `al` the vertex
+//!   fissure region 18–40 mm lateral to `en`, 6 mm below to 7 mm above it, followed outward
+//!   along its crease for up to 2 mm (see `CANTHUS_REACH`); `al` the vertex
 //!   nearest the middle of the outermost 0.5 mm of the nasal ala's convex side wall
 //!   (normal facing sideways, mean curvature > 0) 6–30 mm from the midline (scaled down on
 //!   faces narrower than the adult mean biocular width), between `sn` and 15 mm above —
@@ -112,6 +113,17 @@ const CURVATURE_RADIUS: f64 = 3.0;
 /// vertex, used before, sat 3–4 mm in front of where the second and third annotations put
 /// `al`, mid-wall.)
 const ALAR_REACH_BAND: f64 = 0.5;
+
+/// How far (mm) `ex` may move outward along its crease from the most concave point of the
+/// eye's corner: averaged over 3 mm balls, a crease's concavity peaks inside the corner where
+/// it ends. On the four ~1 mm scans `ex` was 1.83/2.27 mm from the consensus of three
+/// annotations, 2–3 mm medial of all three on facefuns; moved up to 2 mm, 1.21/1.15 (1.5 mm:
+/// 1.21/0.95; 3 mm: 1.90/1.64, running along the closed lids of the stfaces scans).
+const CANTHUS_REACH: f64 = 2.0;
+
+/// `ex` moves outward along its crease while the concavity stays above this share of its
+/// value at the start (the same from 0.3 to 0.7 within [`CANTHUS_REACH`]).
+const CANTHUS_FADE: f64 = 0.5;
 
 /// `sbal` is searched up to this fraction of the height from `sn` to `al` below `al`: the
 /// alar base joins the lip below the ala's widest point. Searched up to
@@ -555,8 +567,10 @@ impl Face {
             let ex = self.symmetric_pair(|sign| {
                 en[side(sign)].map_or_else(Vec::new, |en| self.exocanthion(self.local[en], sign))
             });
-            put("ex", ex.map(local), 0.6);
-            width = width_factor(ex.map(local));
+            let ex =
+                SIDES.map(|(_, sign)| ex[side(sign)].map(|v| self.canthus(self.local[v], sign)));
+            put("ex", ex, 0.6);
+            width = width_factor(ex);
         }
         if let Some(sn) = at("sn") {
             let al = SIDES.map(|(_, sign)| self.alare(sn, sign, width));
@@ -831,11 +845,21 @@ impl Face {
         if full < MIN_LIP_CREASE {
             return None;
         }
-        let fade = LIP_FADE * full;
-        let end = line.windows(2).position(|w| {
-            offset(&w[0]) > CENTRAL_LIP.1 && w[0].concavity < fade && w[1].concavity < fade
-        })?;
+        let end = fading_at(&line, LIP_FADE * full, |c| offset(c) > CENTRAL_LIP.1)?;
         Some(line[end.checked_sub(1)?].point)
+    }
+
+    /// `ex` from the most concave point of the eye's corner, `start`: the last point of the
+    /// crease through it, traced outward ([`Self::crease_line`]) up to [`CANTHUS_REACH`],
+    /// before its concavity falls below [`CANTHUS_FADE`] of the start's (for two sections
+    /// running).
+    fn canthus(&self, start: Vec3, sign: f64) -> Vec3 {
+        let line = self.crease_line(start, sign, CANTHUS_REACH);
+        let Some(first) = line.first().filter(|c| c.concavity > 0.0) else {
+            return start;
+        };
+        let end = fading_at(&line, CANTHUS_FADE * first.concavity, |_| true).unwrap_or(line.len());
+        end.checked_sub(1).map_or(start, |k| line[k].point)
     }
 
     /// The lateral-most point beside the mouth among those whose maximal principal curvature
@@ -860,10 +884,16 @@ impl Face {
     /// the line (least minimal principal curvature k2, interpolated along the edge the section
     /// crosses). Ends where the surface does (no such point for more than 3 mm) or 45 mm out.
     fn lip_line(&self, sto: Vec3, sign: f64) -> Vec<LinePoint> {
+        self.crease_line(sto, sign, 45.0)
+    }
+
+    /// A crease traced outward (side `sign`) from `start` to `reach` mm, section by section, as
+    /// [`Self::lip_line`] describes.
+    fn crease_line(&self, start: Vec3, sign: f64, reach: f64) -> Vec<LinePoint> {
         let curvature = |v: u32| self.curvature[v as usize].filter(|_| !self.rim[v as usize]);
         let near = |p: Vec3| {
-            let x = (p.x - sto.x) * sign;
-            (-1.0..46.0).contains(&x) && (p.y - sto.y).abs() < 16.0 && p.z > sto.z - 25.0
+            let x = (p.x - start.x) * sign;
+            (-1.0..reach + 1.0).contains(&x) && (p.y - start.y).abs() < 16.0 && p.z > start.z - 25.0
         };
         let edges: Vec<[u32; 2]> = self
             .edges
@@ -884,18 +914,23 @@ impl Face {
             }
         };
         let mut line = Vec::new();
-        let (mut y, mut gap) = (sto.y, 0.0);
+        let (mut y, mut gap) = (start.y, 0.0);
         let mut offset = PROFILE_STEP;
-        while offset <= 45.0 && gap <= 3.0 {
-            let best = front_section(&edges, &self.local, sto.x + sign * offset, LIP_SECTION_BIN)
-                .into_iter()
-                .flatten()
-                .filter(|c| (c.point.y - y).abs() <= LIP_LINE_SLOPE * PROFILE_STEP)
-                .map(|c| LinePoint {
-                    point: c.point,
-                    concavity: concavity(&c),
-                })
-                .max_by(|a, b| a.concavity.total_cmp(&b.concavity));
+        while offset <= reach && gap <= 3.0 {
+            let best = front_section(
+                &edges,
+                &self.local,
+                start.x + sign * offset,
+                LIP_SECTION_BIN,
+            )
+            .into_iter()
+            .flatten()
+            .filter(|c| (c.point.y - y).abs() <= LIP_LINE_SLOPE * PROFILE_STEP)
+            .map(|c| LinePoint {
+                point: c.point,
+                concavity: concavity(&c),
+            })
+            .max_by(|a, b| a.concavity.total_cmp(&b.concavity));
             match best {
                 Some(c) => {
                     y = c.point.y;
@@ -952,6 +987,13 @@ struct SectionCrossing {
 struct LinePoint {
     point: Vec3,
     concavity: f64,
+}
+
+/// The index from which the concavity of `line` stays below `fade` for two points running,
+/// looking only at points where `past` holds.
+fn fading_at(line: &[LinePoint], fade: f64, past: impl Fn(&LinePoint) -> bool) -> Option<usize> {
+    line.windows(2)
+        .position(|w| past(&w[0]) && w[0].concavity < fade && w[1].concavity < fade)
 }
 
 /// The front-most intersection of the surface (its `edges`) with the plane x = `x` in each
