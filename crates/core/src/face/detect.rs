@@ -851,8 +851,8 @@ impl Face {
 
     /// `ex` from the most concave point of the eye's corner, `start`: the last point of the
     /// crease through it, traced outward ([`Self::crease_line`]) up to [`CANTHUS_REACH`],
-    /// before its concavity falls below [`CANTHUS_FADE`] of the start's (for two sections
-    /// running).
+    /// before its concavity falls below [`CANTHUS_FADE`] of its first section's (for two
+    /// sections running); `start` itself when the crease is not concave there.
     fn canthus(&self, start: Vec3, sign: f64) -> Vec3 {
         let line = self.crease_line(start, sign, CANTHUS_REACH);
         let Some(first) = line.first().filter(|c| c.concavity > 0.0) else {
