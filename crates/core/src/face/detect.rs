@@ -96,6 +96,8 @@ const MIN_LIP_CREASE: f64 = 0.2;
 /// Most vertical step of the lip line per horizontal step: it curves, but does not jump
 /// to the lips' other creases.
 const LIP_LINE_SLOPE: f64 = 1.0;
+/// How far from `sto` (mm, sideways) the lip line is traced.
+const LIP_LINE_REACH: f64 = 45.0;
 
 /// Height bins (mm) of the sections the lip line is traced in: each keeps its front-most
 /// crossing, and the line is a crease, so a coarser bin that also holds a point of the lip
@@ -882,9 +884,10 @@ impl Face {
     /// x = const (0.5 mm apart), of the front-most surface points (per 0.1 mm of height) within
     /// [`LIP_LINE_SLOPE`] × 0.5 mm (vertically) of the previous one, the most concave across
     /// the line (least minimal principal curvature k2, interpolated along the edge the section
-    /// crosses). Ends where the surface does (no such point for more than 3 mm) or 45 mm out.
+    /// crosses). Ends where the surface does (no such point for more than 3 mm) or
+    /// [`LIP_LINE_REACH`] out.
     fn lip_line(&self, sto: Vec3, sign: f64) -> Vec<LinePoint> {
-        self.crease_line(sto, sign, 45.0)
+        self.crease_line(sto, sign, LIP_LINE_REACH)
     }
 
     /// A crease traced outward (side `sign`) from `start` to `reach` mm, section by section, as
