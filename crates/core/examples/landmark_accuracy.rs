@@ -12,7 +12,8 @@
 //! `third/`), each face also gets the mean error against
 //! each annotation and against their consensus (per landmark, the centroid of the annotations
 //! that have it), and the mean distance between two annotations of a landmark (how
-//! reproducible the manual reference is).
+//! reproducible the manual reference is). demosthenes has no unit: it is scored in its file's
+//! units and left out of the millimetre totals.
 
 use std::path::Path;
 use std::time::Instant;
@@ -44,6 +45,10 @@ const FACES: [(&str, &str); 9] = [
 
 /// Statues not at life size: detected with `find_scale`.
 const STATUES: [&str; 2] = ["igea", "demosthenes-low-res"];
+
+/// Models without a unit (their JSON says "mm" because the format asks for one): scored in
+/// their file's units and left out of the millimetre totals.
+const UNITLESS: [&str; 1] = ["demosthenes-low-res"];
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -82,6 +87,8 @@ fn main() {
             }
         };
         let mm = reference.units.millimetres();
+        let unitless = UNITLESS.contains(&stem);
+        let unit = if unitless { "file units" } else { "mm" };
         print!("{stem} ({:.1} s):", start.elapsed().as_secs_f64());
         let mut errors = Vec::new();
         for name in LANDMARK_NAMES {
@@ -107,7 +114,7 @@ fn main() {
         }
         let mean = errors.iter().sum::<f64>() / errors.len().max(1) as f64;
         println!(
-            "\n  mean {mean:.2} mm over {} warnings {:?}",
+            "\n  mean {mean:.2} {unit} over {} warnings {:?}",
             errors.len(),
             found.warnings
         );
@@ -121,15 +128,22 @@ fn main() {
             let mut annotations = vec![reference.clone()];
             annotations.extend(more);
             let tallies = compare_annotations(&found.landmarks, &annotations);
-            println!("  {}", tallies.describe());
-            comparisons.add(&tallies);
+            println!("  {}", tallies.describe(unit));
+            if !unitless {
+                comparisons.add(&tallies);
+            }
         }
-        all.extend(errors);
+        if !unitless {
+            all.extend(errors);
+        }
     }
     let mean = all.iter().sum::<f64>() / all.len().max(1) as f64;
     println!("overall mean {mean:.2} mm over {}", all.len());
     if comparisons.consensus.count > 0 {
-        println!("faces annotated more than once: {}", comparisons.describe());
+        println!(
+            "faces annotated more than once: {}",
+            comparisons.describe("mm")
+        );
     }
 }
 
@@ -186,14 +200,15 @@ impl Tallies {
         self.to_others.merge(other.to_others);
     }
 
-    fn describe(&self) -> String {
+    /// The tallies in words, distances in `unit`.
+    fn describe(&self, unit: &str) -> String {
         const ORDINALS: [&str; 3] = ["first", "second", "third"];
         let each: Vec<String> = (ORDINALS.iter().zip(&self.to_each))
             .map(|(name, t)| format!("{name} {:.2} ({})", t.mean(), t.count))
             .collect();
         format!(
-            "detector to the {}; to their consensus {:.2} mm over {}; two annotations differ \
-             by {:.2} mm, one lies {:.2} mm from the consensus of the others",
+            "detector to the {}; to their consensus {:.2} {unit} over {}; two annotations \
+             differ by {:.2} {unit}, one lies {:.2} {unit} from the consensus of the others",
             each.join(", "),
             self.consensus.mean(),
             self.consensus.count,

@@ -9,8 +9,8 @@
 //!   they agree, see `LEVEL_LINES`), and the landmarks found again.
 //! - **Midline** (`prn n sn ls sto li pg gn`): read off the *profile*, the front-most
 //!   intersection of the surface with the mid-sagittal plane, in 0.5 mm steps of y. `prn` is
-//!   the most forward profile point within 12 mm of the tip; `n` the profile point deepest
-//!   behind the chord from `prn` to the glabella (most forward point 35–85 mm above); `sn` the
+//!   the most forward profile point within 12 mm of the tip; `n` the most posterior profile
+//!   point between 20 mm above `prn` and the glabella (most forward point 35–85 mm above); `sn` the
 //!   point deepest behind the chord from `prn` to the upper lip (most forward point 14–38 mm
 //!   below); `pg` the most forward point 35–75 mm below `sn`; `ls` and `li` the points
 //!   farthest in front of the chords `sn`–`pg` and `ls`–`pg`; `sto`, when the mouth is open
@@ -18,8 +18,9 @@
 //!   opening there, halfway between the lips' rims: in the air, as anthropometry places it
 //!   (reported as it is, not snapped to the surface; its `vertex` is the nearest one) —
 //!   snapped onto a lip it was 5.5 mm off on the smiling stfaces scan, now 1.3 mm; else the
-//!   most concave (least minimal curvature) midline vertex between the lips, the closure
-//!   line; `gn` the point of the chin contour below `pg` farthest along (down + forward)/√2,
+//!   profile point deepest behind the chord `ls`–`li`, the notch of the closure line (the
+//!   most concave midline vertex had been a curvature spike on nefertiti's coarse upper lip,
+//!   4.4 mm off, and the lip lines traced from there ended 7–9 mm short); `gn` the point of the chin contour below `pg` farthest along (down + forward)/√2,
 //!   i.e. where the contour turns from facing forward to facing down.
 //! - **Bilateral** (searched in mirrored windows on both sides):
 //!   `en` the most concave point (least mean curvature) of the inner eye region 8–26 mm from
@@ -669,16 +670,12 @@ impl Face {
 
     /// The middle of the mouth opening on the midline (halfway between the upper and the lower
     /// lip's rim there: in the air, as anthropometry places it) when the mouth is open; else
-    /// the midline vertex between the lips that is most concave across them (least minimal
-    /// curvature), the closure line.
+    /// the profile point deepest behind the chord `ls`–`li`, the notch of the closure line.
     fn stomion(&self, ls: Vec3, li: Vec3) -> Option<Stomion> {
         if let Some(middle) = self.midline_opening(ls, li) {
             return Some(Stomion::InOpening(middle));
         }
-        let k2 = |v: usize| self.curvature[v].map_or(f64::INFINITY, |c| c.k2);
-        self.window(|p| p.x.abs() < 2.0 && p.y > li.y + 1.0 && p.y < ls.y - 1.0)
-            .min_by(|&a, &b| k2(a).total_cmp(&k2(b)))
-            .map(|v| Stomion::OnSurface(self.local[v]))
+        self.deepest_behind(ls, li).map(Stomion::OnSurface)
     }
 
     /// The midpoint of the highest and the lowest point where the scan's rim crosses the
