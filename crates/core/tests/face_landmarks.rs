@@ -281,6 +281,45 @@ fn every_shared_face_gets_landmarks_or_a_clear_error() {
     );
 }
 
+/// demosthenes (a low-resolution bust, bearded, without a unit) is found right side up at the
+/// factor its scale search had settled on (63.4 mm per unit): its moustache stands forward
+/// below the nose, so the profile stays nearer the tip's height there than along the nasal
+/// dorsum, and that rule alone put up to the chin. Right side up, its landmarks do not fit a
+/// face's proportions (39% spread), so the search refuses it, as it should, rather than answer
+/// upside down (18% spread, every landmark but `prn` 0.7–1.7 units off).
+#[test]
+fn a_bearded_bust_is_found_right_side_up_or_refused() {
+    let Some(mesh) = face("demosthenes-low-res.obj") else {
+        return;
+    };
+    let life_size = TriMesh::new(
+        mesh.positions().iter().map(|&p| p * 63.4).collect(),
+        mesh.faces().to_vec(),
+    )
+    .unwrap();
+    let annotations =
+        ["", "second", "third"].map(|folder| annotation(folder, "demosthenes-low-res"));
+    let mean = |name: &str| {
+        let at: Vec<Vec3> = annotations
+            .iter()
+            .filter_map(|a| a.position(name))
+            .collect();
+        at.iter().fold(Vec3::ZERO, |s, p| s + *p) * (1.0 / at.len() as f64)
+    };
+    let upward = (mean("n") - mean("prn")).normalized().unwrap();
+    let up = detect(&life_size, Units::Mm).frame.up;
+    assert!(
+        up.dot(upward) > 0.8,
+        "up {up:?}, the annotations' prn to n {upward:?}"
+    );
+    let options = DetectOptions {
+        units: Units::Mm,
+        find_scale: true,
+    };
+    let error = detect_landmarks(&mesh, &options).unwrap_err().to_string();
+    assert!(error.contains("does not look like a face"), "{error}");
+}
+
 /// No landmark lies on a piece of the scan holding less than 1% of its faces (the raw range
 /// map's 17 pieces include one of 20 vertices beside the mouth, where `ch_r` had landed).
 fn assert_no_landmark_on_debris(mesh: &TriMesh, landmarks: &LandmarkSet) {

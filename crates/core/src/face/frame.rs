@@ -11,9 +11,10 @@
 //!    whose region is most mirror-symmetric after 10 ICP steps, weighted by protrusion, is the
 //!    nose tip, and only its registration runs on to convergence.
 //! 3. Forward is the mean normal of the face around the tip, within the plane. Up is the
-//!    direction in the plane along which the surface stays closest to the tip: the nasal
-//!    dorsum rises gently towards the forehead, while below the tip the columella drops back
-//!    to the lip. The landmark detector then levels this frame by lines between its
+//!    direction in the plane along which the midline profile falls away from the tip without
+//!    coming forward again (the nasal dorsum; below the tip it dips at the subnasale and comes
+//!    forward at the upper lip), or where that does not tell, along which the surface stays
+//!    closest to the tip (the columella drops back to the lip). The landmark detector then levels this frame by lines between its
 //!    landmarks ([`super::detect`]): the mean normal depends on how much of the face the scan
 //!    holds (the facefuns scans come out pitched 9–10°).
 //!
@@ -499,7 +500,9 @@ fn mean_normal_near(cloud: &Cloud, p: Vec3, radius: f64) -> Option<Vec3> {
 
 /// The frame at the nose tip `tip` from the mirror plane: forward is the mean normal of the
 /// face within 60 mm, in the plane; up is the in-plane direction along which the midline
-/// profile stays closest to the tip's height (the nasal dorsum, not the drop to the lip).
+/// profile falls away from the tip without coming forward again ([`profile_rise`]: the nasal
+/// dorsum, not the subnasale and the upper lip), or where that does not tell, along which it
+/// stays closest to the tip's height.
 fn orient(cloud: &Cloud, tip: Vec3, plane: &Plane) -> Result<FaceFrame> {
     let m = plane.normal;
     let tip = tip - m * plane.signed_distance(tip);
@@ -535,9 +538,11 @@ fn orient(cloud: &Cloud, tip: Vec3, plane: &Plane) -> Result<FaceFrame> {
         let found: Vec<f64> = best.into_iter().filter(|z| z.is_finite()).collect();
         (!found.is_empty()).then(|| found.iter().sum::<f64>() / found.len() as f64)
     };
-    let sign = match (height(1.0), height(-1.0)) {
-        (Some(a), Some(b)) if b > a => -1.0,
-        (None, Some(_)) => -1.0,
+    let rise = |sign: f64| profile_rise(cloud, tip, m, up * sign, forward);
+    let sign = match (rise(1.0), rise(-1.0), height(1.0), height(-1.0)) {
+        (Some(a), Some(b), ..) if (a - b).abs() >= MIN_RISE_GAP => (b - a).signum(),
+        (.., Some(a), Some(b)) if b > a => -1.0,
+        (.., None, Some(_)) => -1.0,
         _ => 1.0,
     };
     Ok(FaceFrame {
@@ -546,6 +551,32 @@ fn orient(cloud: &Cloud, tip: Vec3, plane: &Plane) -> Result<FaceFrame> {
         up: up * sign,
         forward,
     })
+}
+
+/// Difference (mm) between the rises of the profile above and below the tip
+/// ([`profile_rise`]) that tells which way is up. Measured with 2 mm steps: above 0.0–0.2 mm
+/// on every shared face and statue, below 2.1–4.7 on the four ~1 mm scans, 2.1 on laurana, 2.9
+/// on nefertiti, 3.2 on igea, 4.2 on demosthenes (0.5 above, where the height rule had put
+/// up, its moustache standing forward), 1.2 on the range map (a hole under its nose).
+const MIN_RISE_GAP: f64 = 1.0;
+
+/// How far the midline profile comes forward again, summed, within 40 mm of the tip along
+/// `up`: the front-most sample (at most 40 mm behind the tip, so not the back of a head)
+/// per 2 mm of height, in a 6 mm slab about the mirror plane (normal `m`), and the sum of
+/// its forward steps. `None` when fewer than five steps have samples.
+fn profile_rise(cloud: &Cloud, tip: Vec3, m: Vec3, up: Vec3, forward: Vec3) -> Option<f64> {
+    const STEP: f64 = 2.0;
+    let mut front = [f64::NEG_INFINITY; 20];
+    for q in &cloud.points {
+        let d = *q - tip;
+        let (y, z) = (d.dot(up), d.dot(forward));
+        if d.dot(m).abs() <= 3.0 && (0.0..40.0).contains(&y) && z > -40.0 {
+            let bin = &mut front[(y / STEP) as usize];
+            *bin = bin.max(z);
+        }
+    }
+    let profile: Vec<f64> = front.into_iter().filter(|z| z.is_finite()).collect();
+    (profile.len() >= 6).then(|| profile.windows(2).map(|w| (w[1] - w[0]).max(0.0)).sum())
 }
 
 #[cfg(test)]
