@@ -265,6 +265,20 @@ fn every_shared_face_gets_landmarks_or_a_clear_error() {
                 assert!(*e < 12.0, "{stem}: {name} off by {e:.1} mm");
             }
             assert_no_landmark_on_debris(&mesh, &found.landmarks);
+            // All three annotators left these out: the hole under the nose, the hole under
+            // the moustache. Found on the holes' edges, they are reported missing.
+            for name in ["sn", "sbal_r", "sbal_l", "ls"] {
+                assert!(
+                    found.landmarks.missing.iter().any(|m| m == name),
+                    "{stem}: {name} reported at {:?}",
+                    found.landmarks.position(name)
+                );
+            }
+            assert!(
+                found.warnings.iter().any(|w| w.contains("rim of a hole")),
+                "{:?}",
+                found.warnings
+            );
         }
     }
     let Some(mesh) = face("demosthenes-low-res.obj") else {

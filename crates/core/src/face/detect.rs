@@ -65,7 +65,7 @@ use crate::face::cloud::Cloud;
 use crate::face::frame::{detect_frame, FaceFrame, MirrorFit, PROTRUSION_RADIUS, SPACING};
 use crate::face::landmark::{Landmark, LandmarkSet, Units};
 use crate::math::Vec3;
-use crate::mesh::TriMesh;
+use crate::mesh::{Connectivity, TriMesh};
 use crate::spatial::SurfaceIndex;
 
 /// The landmarks [`detect_landmarks`] looks for, in report order.
@@ -250,7 +250,7 @@ pub(super) fn detect_at_scale(
         mesh.positions().iter().map(|&p| p * mm).collect(),
         mesh.faces().to_vec(),
     )?;
-    let warnings = if scale == 1.0 {
+    let mut warnings = if scale == 1.0 {
         unit_warnings(mesh, units)
     } else {
         Vec::new()
@@ -285,6 +285,9 @@ pub(super) fn detect_at_scale(
         scale,
         ..LandmarkSet::default()
     };
+    let conn = scaled.connectivity();
+    let mouth_open = found.get("sto").is_some_and(|sto| !sto.on_surface);
+    let mut on_rim = Vec::new();
     for name in LANDMARK_NAMES {
         match found.get(name) {
             Some(found) => {
@@ -295,6 +298,12 @@ pub(super) fn detect_at_scale(
                     .flatten();
                 let position = hit.map_or(point, |h| h.point);
                 let vertex = index.nearest_vertex(&scaled, position).unwrap_or(0);
+                let opening = mouth_open && name.starts_with("ch_");
+                if found.on_surface && !opening && at_a_hole(conn, vertex) {
+                    on_rim.push(name);
+                    set.missing.push(name.to_string());
+                    continue;
+                }
                 set.landmarks.insert(
                     name.to_string(),
                     Landmark {
@@ -306,6 +315,13 @@ pub(super) fn detect_at_scale(
             }
             None => set.missing.push(name.to_string()),
         }
+    }
+    if !on_rim.is_empty() {
+        warnings.push(format!(
+            "missing on the rim of a hole in the scan, where what defines them may lie in the \
+             hole: {}",
+            on_rim.join(", ")
+        ));
     }
     let frame = scale_frame(fit.frame, 1.0 / mm);
     set.symmetry_plane = Some(frame.plane());
@@ -356,6 +372,15 @@ fn level_frame(frame: FaceFrame, found: &BTreeMap<&'static str, Found>) -> Optio
         forward: frame.forward * cos - frame.up * sin,
         ..frame
     })
+}
+
+/// Whether vertex `v` is on the scan's rim or next to it. A landmark found there (other than
+/// the corners and middle of an open mouth, which lie on the rim by definition) is reported
+/// missing: the crease, notch or extreme that defines it may go on into the hole. On the raw
+/// range map all three annotators left `sn` and `sbal` out (the hole under the nose) and `ls`
+/// (under the moustache), where the detector had put them on the hole's edge.
+fn at_a_hole(conn: &Connectivity, v: u32) -> bool {
+    conn.is_boundary_vertex(v) || conn.neighbors(v).any(|n| conn.is_boundary_vertex(n))
 }
 
 /// The vertices of the scan's fragments: pieces holding less than [`MIN_PIECE_SHARE`] of its
