@@ -14,9 +14,10 @@
 //!    direction in the plane along which the midline profile falls away from the tip without
 //!    coming forward again (the nasal dorsum; below the tip it dips at the subnasale and comes
 //!    forward at the upper lip), or where that does not tell, along which the surface stays
-//!    closest to the tip (the columella drops back to the lip). The landmark detector then levels this frame by lines between its
-//!    landmarks ([`super::detect`]): the mean normal depends on how much of the face the scan
-//!    holds (the facefuns scans come out pitched 9–10°).
+//!    closest to the tip (the columella drops back to the lip). The landmark detector then
+//!    levels this frame by lines between its landmarks ([`super::detect`]): the mean normal
+//!    depends on how much of the face the scan holds (the facefuns scans come out pitched
+//!    9–10°).
 //!
 //! Every step uses only distances, normals and reflections, so the result moves with the scan
 //! under any rigid motion.
@@ -554,10 +555,11 @@ fn orient(cloud: &Cloud, tip: Vec3, plane: &Plane) -> Result<FaceFrame> {
 }
 
 /// Difference (mm) between the rises of the profile above and below the tip
-/// ([`profile_rise`]) that tells which way is up. Measured with 2 mm steps: above 0.0–0.2 mm
-/// on every shared face and statue, below 2.1–4.7 on the four ~1 mm scans, 2.1 on laurana, 2.9
-/// on nefertiti, 3.2 on igea, 4.2 on demosthenes (0.5 above, where the height rule had put
-/// up, its moustache standing forward), 1.2 on the range map (a hole under its nose).
+/// ([`profile_rise`]) that tells which way is up. Measured with 2 mm steps: above the tip
+/// 0.0–0.2 mm on every shared face and statue but demosthenes (0.5); below it 2.1–4.7 on the
+/// four ~1 mm scans, 2.1 on laurana, 2.9 on nefertiti, 3.2 on igea, 4.2 on demosthenes (the
+/// side where the height rule had put up, its moustache standing forward), 1.2 on the range
+/// map (a hole under its nose).
 const MIN_RISE_GAP: f64 = 1.0;
 
 /// How far the midline profile comes forward again, summed, within 40 mm of the tip along
