@@ -10,9 +10,9 @@
 //! - **Midline** (`prn n sn ls sto li pg gn`): read off the *profile*, the front-most
 //!   intersection of the surface with the mid-sagittal plane, in 0.5 mm steps of y. `prn` is
 //!   the most forward profile point within 12 mm of the tip; `n` the most posterior profile
-//!   point between 20 mm above `prn` and the glabella (most forward point 35–85 mm above); `sn` the
-//!   point deepest behind the chord from `prn` to the upper lip (most forward point 14–38 mm
-//!   below); `pg` the most forward point 35–75 mm below `sn`; `ls` and `li` the points
+//!   point between 20 mm above `prn` and the glabella (most forward point 35–85 mm above);
+//!   `sn` the point deepest behind the chord from `prn` to the upper lip (most forward point
+//!   14–38 mm below); `pg` the most forward point 35–75 mm below `sn`; `ls` and `li` the points
 //!   farthest in front of the chords `sn`–`pg` and `ls`–`pg`; `sto`, when the mouth is open
 //!   (the scan's rim crosses the mid-sagittal plane between the lips), the middle of the
 //!   opening there, halfway between the lips' rims: in the air, as anthropometry places it
@@ -20,8 +20,9 @@
 //!   snapped onto a lip it was 5.5 mm off on the smiling stfaces scan, now 1.3 mm; else the
 //!   profile point deepest behind the chord `ls`–`li`, the notch of the closure line (the
 //!   most concave midline vertex had been a curvature spike on nefertiti's coarse upper lip,
-//!   4.4 mm off, and the lip lines traced from there ended 7–9 mm short); `gn` the point of the chin contour below `pg` farthest along (down + forward)/√2,
-//!   i.e. where the contour turns from facing forward to facing down.
+//!   4.4 mm off, and the lip lines traced from there ended 7–9 mm short); `gn` the point of
+//!   the chin contour below `pg` farthest along (down + forward)/√2, i.e. where the contour
+//!   turns from facing forward to facing down.
 //! - **Bilateral** (searched in mirrored windows on both sides):
 //!   `en` the most concave point (least mean curvature) of the inner eye region 8–26 mm from
 //!   the midline and 16 mm below to 2 mm above `n`; `ex` the most concave point of the eye
@@ -44,7 +45,7 @@
 //!   maximal principal curvature k1 is at most half the window's minimum (the paper's minimum
 //!   of k1). The paper's criterion alone found every mouth corner medial to its reference
 //!   (facefuns_f26 3.0/5.4 mm off, m46 1.3/5.6, igea 4.9/1.4); the lip line: 1.4/2.8,
-//!   0.4/2.7, 0.9/1.2 (igea at scale factors 0.368–0.371: 0.9–1.1/1.2–3.1; on the open-mouthed
+//!   0.4/2.7, 0.9/1.2 (igea at scale factors 0.3687–0.385: 1.1–1.2/1.1–3.6, its left corner's crease forking; on the open-mouthed
 //!   stfaces, where the opening is used, it gave 2.5/0.7 and 1.5/1.4 against 1.1/1.3 and
 //!   0.4/1.2, measured with 0.5 mm bins). `en`, `ex` and `sbal` are chosen as a pair: the least
 //!   summed curvature plus 0.001 per mm² of asymmetry between the two. Measured on the real
@@ -55,7 +56,8 @@
 //! Curvatures are estimated with normal sections fitted by Euler's formula
 //! ([`crate::curvature::Method::SectionsFit`]) over a ball of 3 mm, on the face region only.
 //! A landmark whose search window holds no surface, or whose result lies on the scan's
-//! rim, is reported missing.
+//! rim or next to it (an open mouth's corners excepted, see `at_a_hole`), is reported
+//! missing.
 
 use std::collections::BTreeMap;
 
