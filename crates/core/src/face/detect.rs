@@ -35,23 +35,23 @@
 //!   crease behind the ala on the stfaces scans (al 3.5–5.2 mm off, now 0.3–2.3); `sbal` the
 //!   most concave point (least minimal curvature) of the alar base: from 70% of `al`'s
 //!   distance to the midline to 1 mm beyond it, from 15% to 75% of the way up from `sn`'s
-//!   height to `al`'s (searched up to `al`'s height it found the alar-facial groove behind
-//!   the ala on facefuns_f26); `ch` the lateral end of the mouth opening when the mouth is
-//!   open, else the end of the lip line: traced outward from `sto` section by section (x = const, 0.5 mm
-//!   apart, front-most points per 0.1 mm of height) along its most concave points (least
+//!   height to `al`'s (searched up to `al`'s height it found the alar-facial groove behind the
+//!   ala on facefuns_f26); `ch` the lateral end of the mouth opening when the mouth is open,
+//!   else the end of the lip line: traced outward from `sto` section by section (x = const, 0.5
+//!   mm apart, front-most points per 0.1 mm of height) along its most concave points (least
 //!   minimal curvature k2, at most 0.5 mm up or down per step), `ch` is its last point before
 //!   the concavity falls below a fifth of its median 5–15 mm from `sto`; on meshes too coarse
-//!   to trace the line (no crease of radius < 5 mm there), the lateral-most point whose
-//!   maximal principal curvature k1 is at most half the window's minimum (the paper's minimum
-//!   of k1). The paper's criterion alone found every mouth corner medial to its reference
-//!   (facefuns_f26 3.0/5.4 mm off, m46 1.3/5.6, igea 4.9/1.4); the lip line: 1.4/2.8,
-//!   0.4/2.7, 0.9/1.2 (igea at scale factors 0.3687–0.385: 1.1–1.2/1.1–3.6, its left
-//!   corner's crease forking; on the open-mouthed stfaces, where the opening is used, it gave
-//!   2.5/0.7 and 1.5/1.4 against 1.1/1.3 and 0.4/1.2, measured with 0.5 mm bins). `en`, `ex` and `sbal` are chosen as a pair: the least
-//!   summed curvature plus 0.001 per mm² of asymmetry between the two. Measured on the real
-//!   scans: the pairing moved the right exocanthion of stfaces_neutral from 7.7 to 1.8 mm and
-//!   left the other faces' landmarks as they were; the exocanthion window (it reached 12 mm
-//!   above `en` before) moved the range map's from 23.5 to 2.8 mm.
+//!   to trace the line (no crease of radius < 5 mm there), the lateral-most point whose maximal
+//!   principal curvature k1 is at most half the window's minimum (the paper's minimum of k1).
+//!   The paper's criterion alone found every mouth corner medial to its reference (facefuns_f26
+//!   3.0/5.4 mm off, m46 1.3/5.6, igea 4.9/1.4); the lip line: 1.4/2.8, 0.4/2.7, 0.9/1.2 (igea
+//!   at scale factors 0.3687–0.385: 1.1–1.2/1.1–3.6, its left corner's crease forking; on the
+//!   open-mouthed stfaces, where the opening is used, it gave 2.5/0.7 and 1.5/1.4 against
+//!   1.1/1.3 and 0.4/1.2, measured with 0.5 mm bins). `en`, `ex` and `sbal` are chosen as a
+//!   pair: the least summed curvature plus 0.001 per mm² of asymmetry between the two. Measured
+//!   on the real scans: the pairing moved the right exocanthion of stfaces_neutral from 7.7 to
+//!   1.8 mm and left the other faces' landmarks as they were; the exocanthion window (it
+//!   reached 12 mm above `en` before) moved the range map's from 23.5 to 2.8 mm.
 //!
 //! Curvatures are estimated with normal sections fitted by Euler's formula
 //! ([`crate::curvature::Method::SectionsFit`]) over a ball of 3 mm, on the face region only.
