@@ -52,9 +52,8 @@ const MIN_PAIRS: usize = 7;
 /// demosthenes (low resolution, bearded) 0.39, refused: upside down, as its frame was found
 /// until the profile's rise told up from down, it had fitted at 0.18–0.22. Things that are
 /// not faces (a bunny, the Stanford bunny, the armadillo, spot the cow) measure fewer than
-/// [`MIN_PAIRS`] at every
-/// scale; before that rule they spread by 0.26, 0.34 and 0.37 (the armadillo 0.18 with the
-/// convex-wall alae). Landmarks that spread wider are on no face's features.
+/// [`MIN_PAIRS`] at every scale; before that rule they spread by 0.26, 0.34 and 0.37 (the
+/// armadillo 0.18 with the convex-wall alae). Landmarks that spread wider are on no face's features.
 const MAX_SPREAD: f64 = 0.22;
 
 /// Largest |mean log ratio| of a detection at the stated size for the scan to be taken as a
