@@ -240,8 +240,29 @@ fn stable_landmarks_agree_between_the_neutral_and_smiling_scan() {
     }
 }
 
+/// The mean distance (in the annotations' units) from the landmarks found to the consensus of
+/// the three annotations of `stem` (per landmark, the centroid of those that place it), over
+/// the landmarks found that two or more annotations place; and how many those are.
+fn mean_to_consensus(found: &LandmarkSet, stem: &str) -> (f64, usize) {
+    let annotations = ["", "second", "third"].map(|folder| annotation(folder, stem));
+    let distances: Vec<f64> = (found.landmarks.keys())
+        .filter_map(|name| {
+            let placed: Vec<Vec3> = annotations
+                .iter()
+                .filter_map(|a| a.position(name))
+                .collect();
+            let mean = placed.iter().fold(Vec3::ZERO, |s, &p| s + p) * (1.0 / placed.len() as f64);
+            (placed.len() >= 2).then(|| found.position(name).unwrap().distance(mean))
+        })
+        .collect();
+    let count = distances.len();
+    (distances.iter().sum::<f64>() / count.max(1) as f64, count)
+}
+
 /// Every face of the shared set either gets landmarks or a clear error; the statues at life
-/// size get their nose tip right.
+/// size get their nose tip right, and the range map and the statues stay near the consensus
+/// of their three annotations (measured: range map 1.93 mm over 7, nefertiti 2.83, laurana
+/// 2.81 over 17; nefertiti was 3.92 while its `sto` was a curvature spike on the upper lip).
 #[test]
 fn every_shared_face_gets_landmarks_or_a_clear_error() {
     for (stem, file, units) in [
@@ -256,6 +277,18 @@ fn every_shared_face_gets_landmarks_or_a_clear_error() {
         let Some(mesh) = face(file) else { return };
         let found = detect(&mesh, units);
         let errors = errors(&found.landmarks, &reference(stem));
+        // Held out: three annotations made blind, two of them after these rules existed.
+        let (consensus, count) = mean_to_consensus(&found.landmarks, stem);
+        eprintln!("{stem}: {consensus:.2} mm from the consensus over {count}");
+        let bound = if stem == "pymeshlab_face000_rangemap" {
+            2.5
+        } else {
+            3.5
+        };
+        assert!(
+            consensus < bound,
+            "{stem}: {consensus:.2} mm from the consensus"
+        );
         let prn = errors.iter().find(|e| e.0 == "prn").unwrap().1;
         assert!(prn < 3.0, "{stem}: prn off by {prn:.1} mm");
         if stem == "pymeshlab_face000_rangemap" {
