@@ -332,8 +332,8 @@ fn every_shared_face_gets_landmarks_or_a_clear_error() {
 /// factor its scale search had settled on (63.4 mm per unit): its moustache stands forward
 /// below the nose, so the profile stays nearer the tip's height there than along the nasal
 /// dorsum, and that rule alone put up to the chin. Right side up, its landmarks do not fit a
-/// face's proportions (39% spread), so the search refuses it, as it should, rather than answer
-/// upside down (18% spread, every landmark but `prn` 0.7–1.7 units off).
+/// face's proportions (39% spread), so the search refuses it, as it should, rather than
+/// answer upside down (18% spread, every landmark but `prn` 0.7–1.7 units off).
 #[test]
 fn a_bearded_bust_is_found_right_side_up_or_refused() {
     let Some(mesh) = face("demosthenes-low-res.obj") else {

@@ -195,6 +195,31 @@ pub struct FaceAnalysis {
     /// The factor the scan (in millimetres per its units) was multiplied by to be a life-size
     /// face: 1 unless [`DetectOptions::find_scale`].
     pub scale: f64,
+    /// Landmarks found on the scan's rim or next to it ([`at_a_hole`]): still in `landmarks`
+    /// for the scale search to judge the proportions by, left out before the user gets them.
+    on_rim: Vec<&'static str>,
+}
+
+impl FaceAnalysis {
+    /// Moves the landmarks found on a hole's rim to `missing`, with a warning naming them.
+    fn leave_out_landmarks_on_holes(&mut self) {
+        if self.on_rim.is_empty() {
+            return;
+        }
+        let set = &mut self.landmarks;
+        for name in &self.on_rim {
+            set.landmarks.remove(*name);
+            set.missing.push(name.to_string());
+        }
+        let order = |name: &String| LANDMARK_NAMES.iter().position(|n| n == name);
+        set.missing.sort_by_key(order);
+        self.warnings.push(format!(
+            "missing on the rim of a hole in the scan, where what defines them may lie in the \
+             hole: {}",
+            self.on_rim.join(", ")
+        ));
+        self.on_rim.clear();
+    }
 }
 
 /// Finds the face's frame, its mid-sagittal plane and the landmarks of [`LANDMARK_NAMES`] (see
@@ -209,6 +234,7 @@ pub fn detect_landmarks(mesh: &TriMesh, options: &DetectOptions) -> Result<FaceA
         let mut analysis = detect_at_scale(mesh, options.units, 1.0, Leveling::Level)?;
         let warning = super::scale::proportion_warning(&analysis);
         analysis.warnings.extend(warning);
+        analysis.leave_out_landmarks_on_holes();
         return Ok(analysis);
     }
     let super::scale::LifeSize {
@@ -226,6 +252,7 @@ pub fn detect_landmarks(mesh: &TriMesh, options: &DetectOptions) -> Result<FaceA
         options.units.name(),
         100.0 * fit.spread
     ));
+    analysis.leave_out_landmarks_on_holes();
     Ok(analysis)
 }
 
@@ -252,7 +279,7 @@ pub(super) fn detect_at_scale(
         mesh.positions().iter().map(|&p| p * mm).collect(),
         mesh.faces().to_vec(),
     )?;
-    let mut warnings = if scale == 1.0 {
+    let warnings = if scale == 1.0 {
         unit_warnings(mesh, units)
     } else {
         Vec::new()
@@ -303,8 +330,6 @@ pub(super) fn detect_at_scale(
                 let opening = mouth_open && name.starts_with("ch_");
                 if found.on_surface && !opening && at_a_hole(conn, vertex) {
                     on_rim.push(name);
-                    set.missing.push(name.to_string());
-                    continue;
                 }
                 set.landmarks.insert(
                     name.to_string(),
@@ -318,13 +343,6 @@ pub(super) fn detect_at_scale(
             None => set.missing.push(name.to_string()),
         }
     }
-    if !on_rim.is_empty() {
-        warnings.push(format!(
-            "missing on the rim of a hole in the scan, where what defines them may lie in the \
-             hole: {}",
-            on_rim.join(", ")
-        ));
-    }
     let frame = scale_frame(fit.frame, 1.0 / mm);
     set.symmetry_plane = Some(frame.plane());
     let mut mirror = fit.mirror;
@@ -336,6 +354,7 @@ pub(super) fn detect_at_scale(
         mirror,
         warnings,
         scale,
+        on_rim,
     })
 }
 
