@@ -126,14 +126,11 @@ fn landmarks_are_as_close_to_each_annotator_as_the_annotators_are_to_each_other(
             annotation("third", stem),
         ];
         for name in annotations[0].landmarks.keys() {
-            let placed: Vec<Vec3> = annotations
-                .iter()
-                .filter_map(|a| a.position(name))
-                .collect();
+            let placed = placed_by(&annotations, name);
             let f = found.position(name).unwrap();
             let total = placed.iter().fold(Vec3::ZERO, |s, &p| s + p);
             let n = placed.len() as f64;
-            let to_consensus = f.distance(total * (1.0 / n));
+            let to_consensus = f.distance(centroid(&placed));
             for (sum, d) in sums.iter_mut().zip([
                 f.distance(placed[0]),
                 f.distance(placed[1]),
@@ -240,6 +237,19 @@ fn stable_landmarks_agree_between_the_neutral_and_smiling_scan() {
     }
 }
 
+/// Where the annotations that place landmark `name` put it.
+fn placed_by(annotations: &[LandmarkSet], name: &str) -> Vec<Vec3> {
+    annotations
+        .iter()
+        .filter_map(|a| a.position(name))
+        .collect()
+}
+
+/// The mean of `points` (the consensus of annotations' placements).
+fn centroid(points: &[Vec3]) -> Vec3 {
+    points.iter().fold(Vec3::ZERO, |s, &p| s + p) * (1.0 / points.len() as f64)
+}
+
 /// The mean distance (in the annotations' units) from the landmarks found to the consensus of
 /// the three annotations of `stem` (per landmark, the centroid of those that place it), over
 /// the landmarks found that two or more annotations place; and how many those are.
@@ -247,12 +257,8 @@ fn mean_to_consensus(found: &LandmarkSet, stem: &str) -> (f64, usize) {
     let annotations = ["", "second", "third"].map(|folder| annotation(folder, stem));
     let distances: Vec<f64> = (found.landmarks.keys())
         .filter_map(|name| {
-            let placed: Vec<Vec3> = annotations
-                .iter()
-                .filter_map(|a| a.position(name))
-                .collect();
-            let mean = placed.iter().fold(Vec3::ZERO, |s, &p| s + p) * (1.0 / placed.len() as f64);
-            (placed.len() >= 2).then(|| found.position(name).unwrap().distance(mean))
+            let placed = placed_by(&annotations, name);
+            (placed.len() >= 2).then(|| found.position(name).unwrap().distance(centroid(&placed)))
         })
         .collect();
     let count = distances.len();
@@ -346,13 +352,7 @@ fn a_bearded_bust_is_found_right_side_up_or_refused() {
     .unwrap();
     let annotations =
         ["", "second", "third"].map(|folder| annotation(folder, "demosthenes-low-res"));
-    let mean = |name: &str| {
-        let at: Vec<Vec3> = annotations
-            .iter()
-            .filter_map(|a| a.position(name))
-            .collect();
-        at.iter().fold(Vec3::ZERO, |s, p| s + *p) * (1.0 / at.len() as f64)
-    };
+    let mean = |name: &str| centroid(&placed_by(&annotations, name));
     let upward = (mean("n") - mean("prn")).normalized().unwrap();
     let up = detect(&life_size, Units::Mm).frame.up;
     assert!(

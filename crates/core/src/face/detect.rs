@@ -230,29 +230,36 @@ impl FaceAnalysis {
 /// it, a detection that leaves fewer than seven of the nine Farkas proportions of
 /// [`super::scale`] measurable (no eyes or mouth found) carries a warning.
 pub fn detect_landmarks(mesh: &TriMesh, options: &DetectOptions) -> Result<FaceAnalysis> {
-    if !options.find_scale {
+    let mut analysis = if options.find_scale {
+        found_at_life_size(mesh, options.units)?
+    } else {
         let mut analysis = detect_at_scale(mesh, options.units, 1.0, Leveling::Level)?;
         let warning = super::scale::proportion_warning(&analysis);
         analysis.warnings.extend(warning);
-        analysis.leave_out_landmarks_on_holes();
-        return Ok(analysis);
-    }
+        analysis
+    };
+    analysis.leave_out_landmarks_on_holes();
+    Ok(analysis)
+}
+
+/// The detection at the scale factor that makes the scan a life-size face, with warnings on
+/// the stated units and on how well the face fits.
+fn found_at_life_size(mesh: &TriMesh, units: Units) -> Result<FaceAnalysis> {
     let super::scale::LifeSize {
         factor,
         fit,
         mut analysis,
-    } = super::scale::life_size_factor(mesh, options.units)?;
+    } = super::scale::life_size_factor(mesh, units)?;
     // Stated units that do not fit any face are the likelier mistake than a tiny statue.
-    analysis.warnings.extend(unit_warnings(mesh, options.units));
+    analysis.warnings.extend(unit_warnings(mesh, units));
     analysis.warnings.push(format!(
         "found as a face {:.4} times life size (in {}); its landmark distances differ from \
          adult means by {:.0}% (spread; about 10% for a real face, more when landmarks are \
          wrong); landmarks and measurements stay in the scan's units",
         1.0 / factor,
-        options.units.name(),
+        units.name(),
         100.0 * fit.spread
     ));
-    analysis.leave_out_landmarks_on_holes();
     Ok(analysis)
 }
 

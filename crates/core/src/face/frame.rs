@@ -22,6 +22,8 @@
 //! Every step uses only distances, normals and reflections, so the result moves with the scan
 //! under any rigid motion.
 
+use std::ops::Range;
+
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
@@ -523,23 +525,17 @@ fn orient(cloud: &Cloud, tip: Vec3, plane: &Plane) -> Result<FaceFrame> {
         .normalized()
         .ok_or_else(|| Error::InvalidInput("face: no forward direction".into()))?;
     let up = forward.cross(m);
-    let height = |sign: f64| {
-        let mut best = [f64::NEG_INFINITY; 4];
-        for q in &cloud.points {
-            let d = *q - tip;
-            if d.dot(m).abs() > 3.0 {
-                continue;
-            }
-            let y = sign * d.dot(up);
-            if (10.0..26.0).contains(&y) {
-                let bin = ((y - 10.0) / 4.0) as usize;
-                best[bin] = best[bin].max(d.dot(forward));
-            }
-        }
-        let found: Vec<f64> = best.into_iter().filter(|z| z.is_finite()).collect();
-        (!found.is_empty()).then(|| found.iter().sum::<f64>() / found.len() as f64)
+    let slab = MidlineSlab {
+        cloud,
+        tip,
+        m,
+        forward,
     };
-    let rise = |sign: f64| profile_rise(cloud, tip, m, up * sign, forward);
+    let height = |sign: f64| {
+        let front = slab.front(up * sign, 10.0..26.0, 4.0, f64::INFINITY);
+        (!front.is_empty()).then(|| front.iter().sum::<f64>() / front.len() as f64)
+    };
+    let rise = |sign: f64| profile_rise(&slab, up * sign);
     let sign = match (rise(1.0), rise(-1.0), height(1.0), height(-1.0)) {
         (Some(a), Some(b), ..) if (a - b).abs() >= MIN_RISE_GAP => (b - a).signum(),
         (.., Some(a), Some(b)) if b > a => -1.0,
@@ -562,22 +558,39 @@ fn orient(cloud: &Cloud, tip: Vec3, plane: &Plane) -> Result<FaceFrame> {
 /// map (a hole under its nose).
 const MIN_RISE_GAP: f64 = 1.0;
 
+/// The samples within 3 mm of the mirror plane (normal `m`) through the nose tip `tip`.
+struct MidlineSlab<'a> {
+    cloud: &'a Cloud,
+    tip: Vec3,
+    m: Vec3,
+    forward: Vec3,
+}
+
+impl MidlineSlab<'_> {
+    /// The front of the midline profile along `up`: per `step` mm of height over `heights`
+    /// (from the tip), how far forward of the tip the front-most sample lies, among those at
+    /// most `max_depth` behind it; heights without samples are left out.
+    fn front(&self, up: Vec3, heights: Range<f64>, step: f64, max_depth: f64) -> Vec<f64> {
+        let bins = ((heights.end - heights.start) / step).ceil() as usize;
+        let mut front = vec![f64::NEG_INFINITY; bins];
+        for q in &self.cloud.points {
+            let d = *q - self.tip;
+            let (y, z) = (d.dot(up), d.dot(self.forward));
+            if d.dot(self.m).abs() <= 3.0 && heights.contains(&y) && z > -max_depth {
+                let bin = &mut front[((y - heights.start) / step) as usize];
+                *bin = bin.max(z);
+            }
+        }
+        front.into_iter().filter(|z| z.is_finite()).collect()
+    }
+}
+
 /// How far the midline profile comes forward again, summed, within 40 mm of the tip along
 /// `up`: the front-most sample (at most 40 mm behind the tip, so not the back of a head)
-/// per 2 mm of height, in a 6 mm slab about the mirror plane (normal `m`), and the sum of
-/// its forward steps. `None` when fewer than five steps have samples.
-fn profile_rise(cloud: &Cloud, tip: Vec3, m: Vec3, up: Vec3, forward: Vec3) -> Option<f64> {
-    const STEP: f64 = 2.0;
-    let mut front = [f64::NEG_INFINITY; 20];
-    for q in &cloud.points {
-        let d = *q - tip;
-        let (y, z) = (d.dot(up), d.dot(forward));
-        if d.dot(m).abs() <= 3.0 && (0.0..40.0).contains(&y) && z > -40.0 {
-            let bin = &mut front[(y / STEP) as usize];
-            *bin = bin.max(z);
-        }
-    }
-    let profile: Vec<f64> = front.into_iter().filter(|z| z.is_finite()).collect();
+/// per 2 mm of height ([`MidlineSlab::front`]), and the sum of its forward steps. `None` when
+/// fewer than five steps have samples.
+fn profile_rise(slab: &MidlineSlab, up: Vec3) -> Option<f64> {
+    let profile = slab.front(up, 0.0..40.0, 2.0, 40.0);
     (profile.len() >= 6).then(|| profile.windows(2).map(|w| (w[1] - w[0]).max(0.0)).sum())
 }
 
